@@ -1,0 +1,20 @@
+# Everything goes through tools/workspace.sh; see README.md.
+.PHONY: run test bench soak build clean
+
+run:
+	@bash tools/workspace.sh run
+
+test:
+	@bash tools/workspace.sh test
+
+bench:
+	@bash tools/workspace.sh bench
+
+soak:
+	@bash tools/workspace.sh soak
+
+build:
+	@bash tools/workspace.sh build
+
+clean:
+	rm -rf build install log .venv

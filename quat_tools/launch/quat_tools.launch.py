@@ -1,0 +1,46 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Start the quat_tools node with the installed default parameters.
+
+ros2 launch quat_tools quat_tools.launch.py [params_file:=/path/to/params.yaml] [namespace:=ns]
+"""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+
+def generate_launch_description():
+    default_params = os.path.join(
+        get_package_share_directory('quat_tools'), 'config', 'quat_tools.yaml')
+    return LaunchDescription([
+        DeclareLaunchArgument(
+            'params_file', default_value=default_params,
+            description='YAML file with the quat_tools parameters'),
+        DeclareLaunchArgument(
+            'namespace', default_value='', description='Namespace of the node'),
+        Node(
+            package='quat_tools',
+            executable='quat_tools_node',
+            name='quat_tools',
+            namespace=LaunchConfiguration('namespace'),
+            parameters=[LaunchConfiguration('params_file')],
+            output='screen',
+        ),
+    ])

@@ -1,0 +1,432 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The quat_tools node: rotation services and a latched topic of sampled orientations.
+
+Every service is a thin adapter: message -> numpy (:mod:`quat_tools.messages`) -> math
+(:mod:`quat_tools.so3`) -> message. :meth:`QuatToolsNode._serve` is the one place that turns a
+``ValueError`` from validation into ``success: false`` with its message, so no handler has
+error code of its own. Conventions: quaternions ``[x, y, z, w]``, matrices row-major, radians,
+output quaternions unit with w >= 0, output angles in [0, pi].
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from geometry_msgs.msg import PoseArray
+from rcl_interfaces.msg import (
+    FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult)
+from quat_tools_interfaces import srv
+
+from quat_tools import messages, so3
+
+SAMPLING_METHODS = ('random', 'super_fibonacci')
+MAX_SAMPLE_COUNT_LIMIT = 1_000_000
+ZERO_NORM = 1e-12
+
+# Latched: a planner that subscribes late still gets the latest set.
+SAMPLES_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def _integer(description, low, high):
+    return ParameterDescriptor(description=description, integer_range=[
+        IntegerRange(from_value=low, to_value=high, step=1)])
+
+
+def _floating(description, low, high):
+    return ParameterDescriptor(description=description, floating_point_range=[
+        FloatingPointRange(from_value=low, to_value=high, step=0.0)])
+
+
+# name -> (default, descriptor). config/quat_tools.yaml holds the same defaults for users.
+PARAMETERS = {
+    'frame_id': ('map', ParameterDescriptor(
+        description='header.frame_id of every PoseArray (non-empty)')),
+    'sample_count': (1000, _integer(
+        'Orientations in the start-up and periodic PoseArray (<= max_sample_count)',
+        1, MAX_SAMPLE_COUNT_LIMIT)),
+    'sampling_method': ('random', ParameterDescriptor(
+        description="Method of the start-up and periodic PoseArray: 'random' or "
+                    "'super_fibonacci'")),
+    'seed': (-1, ParameterDescriptor(
+        description='>= 0 seeds the random stream of the topic; < 0 uses fresh entropy')),
+    'publish_period': (0.0, _floating(
+        'Seconds between fresh PoseArray publications; 0 = only at start-up and on request',
+        0.0, 86400.0)),
+    'max_sample_count': (100_000, _integer(
+        'Largest count of a SampleOrientations request, sample_count, and any list in a '
+        'request', 1, MAX_SAMPLE_COUNT_LIMIT)),
+    'matrix_tolerance': (1e-3, _floating(
+        'Largest |R^T R - I| entry accepted from an input matrix unless project_to_nearest',
+        0.0, 1.0)),
+    'quaternion_norm_tolerance': (1e-6, _floating(
+        'An input quaternion whose norm is off 1 by more than this is noted as normalized',
+        0.0, 1.0)),
+}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The node's parameter values, read once per change instead of once per request."""
+
+    frame_id: str
+    sample_count: int
+    sampling_method: str
+    seed: int
+    publish_period: float
+    max_sample_count: int
+    matrix_tolerance: float
+    quaternion_norm_tolerance: float
+
+    def problems(self):
+        """Return what is wrong with these values, or an empty list."""
+        found = []
+        if not self.frame_id:
+            found.append('frame_id must not be empty')
+        if self.sampling_method not in SAMPLING_METHODS:
+            found.append(f'sampling_method {self.sampling_method!r} is not one of '
+                         f'{", ".join(SAMPLING_METHODS)}')
+        if self.sample_count > self.max_sample_count:
+            found.append(f'sample_count {self.sample_count} exceeds max_sample_count '
+                         f'{self.max_sample_count}')
+        return found
+
+
+class QuatToolsNode(Node):
+    """Serve rotation conversions and publish sampled orientations (see the README)."""
+
+    def __init__(self, **kwargs):
+        super().__init__('quat_tools', **kwargs)
+        for name, (default, descriptor) in PARAMETERS.items():
+            self.declare_parameter(name, default, descriptor)
+        self.settings = self._read_settings({})
+        problems = self.settings.problems()
+        if problems:
+            raise ValueError('invalid parameters: ' + '; '.join(problems))
+        self._rng = np.random.default_rng(self._seed_or_none(self.settings.seed))
+        self._timer = None
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+
+        self._publisher = self.create_publisher(PoseArray, '~/sampled_orientations', SAMPLES_QOS)
+        handlers = {
+            'quaternion_to_matrix': (srv.QuaternionToMatrix, self._quaternion_to_matrix),
+            'matrix_to_quaternion': (srv.MatrixToQuaternion, self._matrix_to_quaternion),
+            'quaternion_to_axis_angle': (
+                srv.QuaternionToAxisAngle, self._quaternion_to_axis_angle),
+            'axis_angle_to_quaternion': (
+                srv.AxisAngleToQuaternion, self._axis_angle_to_quaternion),
+            'matrix_to_axis_angle': (srv.MatrixToAxisAngle, self._matrix_to_axis_angle),
+            'axis_angle_to_matrix': (srv.AxisAngleToMatrix, self._axis_angle_to_matrix),
+            'quaternion_to_euler': (srv.QuaternionToEuler, self._quaternion_to_euler),
+            'euler_to_quaternion': (srv.EulerToQuaternion, self._euler_to_quaternion),
+            'compose_orientations': (srv.ComposeOrientations, self._compose_orientations),
+            'orientation_distance': (srv.OrientationDistance, self._orientation_distance),
+            'sample_orientations': (srv.SampleOrientations, self._sample_orientations),
+            'interpolate_orientations': (
+                srv.InterpolateOrientations, self._interpolate_orientations),
+            'average_orientations': (srv.AverageOrientations, self._average_orientations),
+            'nearest_orientation': (srv.NearestOrientation, self._nearest_orientation),
+        }
+        self._services = [
+            self.create_service(srv_type, '~/' + name, self._serve(name, srv_type, handler))
+            for name, (srv_type, handler) in handlers.items()]
+
+        self._publish_samples(self._configured_samples())
+        self._restart_timer()
+        self.get_logger().info(
+            f'offering {len(self._services)} services under {self.get_fully_qualified_name()}/'
+            f' ({", ".join(handlers)}); publishing {self._publisher.topic_name} '
+            f'(latched); parameters: {self._describe_settings()}')
+
+    # ---------------------------------------------------------------- the one request wrapper
+
+    def _serve(self, name, srv_type, handler):
+        """Wrap ``handler(request, response, notes)`` into a service callback.
+
+        ``ValueError`` means bad input: the client gets ``success: false`` with the message,
+        a throttled warning is logged, and the node keeps serving. ``notes`` collects remarks
+        for successful answers (e.g. normalized input).
+        """
+        logger = self.get_logger()
+
+        def callback(request, response):
+            notes = []
+            try:
+                handler(request, response, notes)
+            except ValueError as error:
+                return self._reject(srv_type, name, str(error))
+            except Exception as error:  # noqa: B902 - a bug must not take the node down
+                logger.error(f'{name}: internal error {error!r}')
+                return self._reject(srv_type, name, f'internal error: {error!r}')
+            response.success = True
+            response.message = '; '.join(notes)
+            logger.debug(f'{name}: ok {response.message}')
+            return response
+
+        return callback
+
+    def _reject(self, srv_type, name, reason):
+        self.get_logger().warn(f'{name}: rejected: {reason}', throttle_duration_sec=1.0)
+        return srv_type.Response(success=False, message=reason)
+
+    # ---------------------------------------------------------------- validated inputs
+
+    def _quaternion(self, msg, field, notes):
+        """Return the unit quaternion of a message field, noting a normalization."""
+        return self._quaternions(messages.quat_from_msg(msg), field, notes)
+
+    def _quaternion_list(self, msgs, field, notes):
+        """Return the unit quaternions of a list field, shape (n, 4); n >= 1."""
+        self._check_length(field, len(msgs))
+        return self._quaternions(messages.quats_from_msgs(msgs), field, notes)
+
+    def _quaternions(self, quats, field, notes):
+        try:
+            unit, norm = so3.normalize(quats, return_norm=True)
+        except ValueError as error:
+            raise ValueError(f'`{field}`: {error}') from None
+        off = np.abs(norm - 1.0) > self.settings.quaternion_norm_tolerance
+        if np.any(off):
+            if quats.ndim == 1:
+                notes.append(f'`{field}` had norm {float(norm):.9g}; normalized')
+            else:
+                notes.append(f'{np.count_nonzero(off)} of {len(quats)} `{field}` were not unit '
+                             f'(norms {norm.min():.9g} .. {norm.max():.9g}); normalized')
+        return unit
+
+    def _check_length(self, field, length):
+        if length == 0:
+            raise ValueError(f'`{field}` is empty; give at least one orientation')
+        if length > self.settings.max_sample_count:
+            raise ValueError(f'`{field}` has {length} elements, more than max_sample_count '
+                             f'{self.settings.max_sample_count}')
+
+    def _matrix(self, request, response, notes):
+        """Return the quaternion of a request's matrix, filling orthogonality_error."""
+        try:
+            quat, error = so3.matrix_to_quat(
+                messages.matrix_from_msg(request.matrix),
+                tolerance=self.settings.matrix_tolerance,
+                project=request.project_to_nearest, return_error=True)
+        except ValueError as error:
+            raise ValueError(f'`matrix`: {error}') from None
+        response.orthogonality_error = float(error)
+        if error > self.settings.matrix_tolerance:
+            notes.append(f'orthogonality error {float(error):.3g} > matrix_tolerance '
+                         f'{self.settings.matrix_tolerance:g}; used the nearest rotation')
+        return quat
+
+    @staticmethod
+    def _axis_angle(request):
+        axis, angle = messages.vector_from_msg(request.axis), request.angle
+        try:
+            return so3.axis_angle_to_quat(axis, angle)
+        except ValueError as error:
+            raise ValueError(f'`axis`/`angle`: {error}') from None
+
+    @staticmethod
+    def _axes(request):
+        return request.axes or 'sxyz'
+
+    # ---------------------------------------------------------------- handlers
+
+    def _quaternion_to_matrix(self, request, response, notes):
+        quat = self._quaternion(request.quaternion, 'quaternion', notes)
+        response.matrix = messages.matrix_to_msg(so3.quat_to_matrix(quat))
+
+    def _matrix_to_quaternion(self, request, response, notes):
+        response.quaternion = messages.quat_to_msg(self._matrix(request, response, notes))
+
+    def _quaternion_to_axis_angle(self, request, response, notes):
+        quat = self._quaternion(request.quaternion, 'quaternion', notes)
+        self._fill_axis_angle(response, quat)
+
+    def _matrix_to_axis_angle(self, request, response, notes):
+        self._fill_axis_angle(response, self._matrix(request, response, notes))
+
+    @staticmethod
+    def _fill_axis_angle(response, quat):
+        axis, angle = so3.quat_to_axis_angle(quat)
+        response.axis = messages.vector_to_msg(axis)
+        response.angle = float(angle)
+
+    def _axis_angle_to_quaternion(self, request, response, notes):
+        response.quaternion = messages.quat_to_msg(self._axis_angle(request))
+
+    def _axis_angle_to_matrix(self, request, response, notes):
+        response.matrix = messages.matrix_to_msg(so3.quat_to_matrix(self._axis_angle(request)))
+
+    def _quaternion_to_euler(self, request, response, notes):
+        quat = self._quaternion(request.quaternion, 'quaternion', notes)
+        angles, gimbal_lock = so3.quat_to_euler(
+            quat, self._axes(request), return_gimbal_lock=True)
+        response.angles = angles
+        response.gimbal_lock = bool(gimbal_lock)
+        if response.gimbal_lock:
+            notes.append('gimbal lock: only the sum/difference of the first and third angles '
+                         'is defined; the third was set to 0')
+
+    def _euler_to_quaternion(self, request, response, notes):
+        angles = np.asarray(request.angles, dtype=float)
+        response.quaternion = messages.quat_to_msg(so3.euler_to_quat(angles, self._axes(request)))
+
+    def _compose_orientations(self, request, response, notes):
+        quats = self._quaternion_list(request.orientations, 'orientations', notes)
+        response.orientation = messages.quat_to_msg(so3.compose(quats))
+
+    def _orientation_distance(self, request, response, notes):
+        a = self._quaternion(request.a, 'a', notes)
+        b = self._quaternion(request.b, 'b', notes)
+        response.angle = float(so3.distance(a, b))
+
+    def _sample_orientations(self, request, response, notes):
+        method = request.method or 'random'
+        if method not in SAMPLING_METHODS:
+            raise ValueError(f'`method` {method!r} is unknown; use one of '
+                             f'{", ".join(SAMPLING_METHODS)} (empty = random)')
+        self._check_count('count', request.count)
+        max_angle = request.max_angle
+        if not 0.0 <= max_angle <= math.pi:  # also refuses NaN
+            raise ValueError(f'`max_angle` must be in [0, pi], got {max_angle!r}')
+        if max_angle > 0.0 and method != 'random':
+            raise ValueError(f'`max_angle` {max_angle!r} needs method random, got {method!r}')
+        center = None
+        if max_angle > 0.0:
+            center = self._quaternion(request.center, 'center', notes)
+        rng = np.random.default_rng(self._seed_or_none(request.seed))
+        quats = self._sample(request.count, method, rng, center, max_angle)
+        response.poses = self._pose_array(quats)
+        if request.publish:
+            self._publisher.publish(response.poses)
+
+    def _interpolate_orientations(self, request, response, notes):
+        a = self._quaternion(request.a, 'a', notes)
+        b = self._quaternion(request.b, 'b', notes)
+        steps, max_step = request.steps, request.max_step_angle
+        if steps > 0 and max_step != 0.0:
+            raise ValueError(f'give `steps` ({steps}) or `max_step_angle` ({max_step!r}), '
+                             'not both')
+        if steps > 0:
+            self._check_count('steps', steps + 1)
+            path = so3.interpolate(a, b, n=steps + 1)
+        else:
+            if not max_step > 0.0 or not math.isfinite(max_step):
+                raise ValueError('give `steps` > 0 or a finite `max_step_angle` > 0, got steps '
+                                 f'{steps} and max_step_angle {max_step!r}')
+            self._check_count('steps', math.ceil(so3.distance(a, b) / max_step) + 1)
+            path = so3.interpolate(a, b, max_step=max_step)
+        response.orientations = messages.quats_to_msgs(path)
+
+    def _average_orientations(self, request, response, notes):
+        quats = self._quaternion_list(request.orientations, 'orientations', notes)
+        weights = None
+        if len(request.weights):
+            weights = np.asarray(request.weights, dtype=float)
+        response.orientation = messages.quat_to_msg(so3.average(quats, weights))
+
+    def _nearest_orientation(self, request, response, notes):
+        query = self._quaternion(request.query, 'query', notes)
+        candidates = self._quaternion_list(request.candidates, 'candidates', notes)
+        index, angle, angles = so3.nearest(query, candidates)
+        response.index, response.angle, response.angles = int(index), float(angle), angles
+
+    # ---------------------------------------------------------------- sampling and the topic
+
+    def _check_count(self, field, count):
+        if count < 1 or count > self.settings.max_sample_count:
+            raise ValueError(f'`{field}` must be in 1 .. max_sample_count '
+                             f'{self.settings.max_sample_count}, got {count}')
+
+    @staticmethod
+    def _sample(count, method, rng, center=None, max_angle=0.0):
+        if method == 'super_fibonacci':
+            return so3.sample_super_fibonacci(count)
+        if max_angle > 0.0:
+            return so3.sample_near(center, max_angle, count, rng)
+        return so3.sample_uniform(count, rng)
+
+    @staticmethod
+    def _seed_or_none(seed):
+        return seed if seed >= 0 else None
+
+    def _pose_array(self, quats):
+        return messages.quats_to_pose_array(
+            quats, self.settings.frame_id, self.get_clock().now().to_msg())
+
+    def _configured_samples(self):
+        settings = self.settings
+        return self._sample(settings.sample_count, settings.sampling_method, self._rng)
+
+    def _publish_samples(self, quats):
+        self._publisher.publish(self._pose_array(quats))
+
+    def _restart_timer(self):
+        if self._timer is not None:
+            self.destroy_timer(self._timer)
+            self._timer = None
+        if self.settings.publish_period > 0.0:
+            self._timer = self.create_timer(
+                self.settings.publish_period,
+                lambda: self._publish_samples(self._configured_samples()))
+
+    # ---------------------------------------------------------------- parameters
+
+    def _read_settings(self, overrides):
+        values = {name: self.get_parameter(name).value for name in PARAMETERS}
+        values.update(overrides)
+        return Settings(**values)
+
+    def _validate_parameters(self, parameters):
+        changed = {p.name: p.value for p in parameters if p.name in PARAMETERS}
+        problems = self._read_settings(changed).problems()
+        return SetParametersResult(successful=not problems, reason='; '.join(problems))
+
+    def _apply_parameters(self, parameters):
+        old = self.settings
+        self.settings = self._read_settings({})
+        if self.settings.seed != old.seed:
+            self._rng = np.random.default_rng(self._seed_or_none(self.settings.seed))
+        if self.settings.publish_period != old.publish_period:
+            self._restart_timer()
+        self.get_logger().info(f'parameters now: {self._describe_settings()}')
+
+    def _describe_settings(self):
+        return ', '.join(f'{k}={v!r}' for k, v in vars(self.settings).items())
+
+
+def main(args=None):
+    """Run the node until Ctrl-C, SIGTERM or an external shutdown."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = QuatToolsNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()
