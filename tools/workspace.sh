@@ -30,7 +30,6 @@ VENV=${QUAT_TOOLS_VENV:-$ROOT/.venv}
 PYTHON=${QUAT_TOOLS_PYTHON:-python3}
 
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
-export PYTHONDONTWRITEBYTECODE=1
 
 log() { printf '[quat_tools] %s\n' "$*" >&2; }
 
@@ -88,7 +87,7 @@ build() {
   activate_ros
   local cmake_args=(-DBUILD_TESTING=OFF)
   native_ros || cmake_args+=("-DPython3_EXECUTABLE=$VENV/bin/python")
-  (cd "$ROOT" && colcon --log-base "$ROOT/log" build \
+  (cd "$ROOT" && unset PYTHONDONTWRITEBYTECODE && colcon --log-base "$ROOT/log" build \
     --base-paths "$ROOT/quat_tools_interfaces" "$ROOT/quat_tools" \
     --build-base "$ROOT/build" --install-base "$ROOT/install" \
     --event-handlers console_stderr+ desktop_notification- status- \

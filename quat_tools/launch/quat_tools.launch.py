@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Start the quat_tools node with the installed default parameters.
+"""
+Start the quat_tools node with the installed default parameters.
 
 ros2 launch quat_tools quat_tools.launch.py [params_file:=/path/to/params.yaml] [namespace:=ns]
 """

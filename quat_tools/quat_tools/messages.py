@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Conversions between ROS messages and the numpy arrays of :mod:`quat_tools.so3`.
+"""
+Conversions between ROS messages and the numpy arrays of :mod:`quat_tools.so3`.
 
 Quaternion arrays are ``[x, y, z, w]`` like ``geometry_msgs/Quaternion``; vectors are
 ``[x, y, z]``; matrices travel as ``float64[9]`` in row-major order. Nothing here validates
@@ -66,7 +67,8 @@ def matrix_to_msg(matrix):
 
 
 def quats_to_pose_array(quats, frame_id, stamp):
-    """Return orientations of shape (n, 4) as a ``geometry_msgs/PoseArray`` at the origin.
+    """
+    Return orientations of shape (n, 4) as a ``geometry_msgs/PoseArray`` at the origin.
 
     Parameters
     ----------

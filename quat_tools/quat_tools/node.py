@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The quat_tools node: rotation services and a latched topic of sampled orientations.
+"""
+The quat_tools node: rotation services and a latched topic of sampled orientations.
 
 Every service is a thin adapter: message -> numpy (:mod:`quat_tools.messages`) -> math
 (:mod:`quat_tools.so3`) -> message. :meth:`QuatToolsNode._serve` is the one place that turns a
@@ -28,22 +29,15 @@ import numpy as np
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from geometry_msgs.msg import PoseArray
 from rcl_interfaces.msg import (
     FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult)
-from quat_tools_interfaces import srv
 
 from quat_tools import messages, so3
+from quat_tools.services import SAMPLES_QOS, SAMPLES_TOPIC, SERVICE_TYPES
 
 SAMPLING_METHODS = ('random', 'super_fibonacci')
 MAX_SAMPLE_COUNT_LIMIT = 1_000_000
-ZERO_NORM = 1e-12
-
-# Latched: a planner that subscribes late still gets the latest set.
-SAMPLES_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=1,
-    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def _integer(description, low, high):
@@ -122,45 +116,28 @@ class QuatToolsNode(Node):
         if problems:
             raise ValueError('invalid parameters: ' + '; '.join(problems))
         self._rng = np.random.default_rng(self._seed_or_none(self.settings.seed))
-        self._timer = None
+        self._publish_timer = None
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
 
-        self._publisher = self.create_publisher(PoseArray, '~/sampled_orientations', SAMPLES_QOS)
-        handlers = {
-            'quaternion_to_matrix': (srv.QuaternionToMatrix, self._quaternion_to_matrix),
-            'matrix_to_quaternion': (srv.MatrixToQuaternion, self._matrix_to_quaternion),
-            'quaternion_to_axis_angle': (
-                srv.QuaternionToAxisAngle, self._quaternion_to_axis_angle),
-            'axis_angle_to_quaternion': (
-                srv.AxisAngleToQuaternion, self._axis_angle_to_quaternion),
-            'matrix_to_axis_angle': (srv.MatrixToAxisAngle, self._matrix_to_axis_angle),
-            'axis_angle_to_matrix': (srv.AxisAngleToMatrix, self._axis_angle_to_matrix),
-            'quaternion_to_euler': (srv.QuaternionToEuler, self._quaternion_to_euler),
-            'euler_to_quaternion': (srv.EulerToQuaternion, self._euler_to_quaternion),
-            'compose_orientations': (srv.ComposeOrientations, self._compose_orientations),
-            'orientation_distance': (srv.OrientationDistance, self._orientation_distance),
-            'sample_orientations': (srv.SampleOrientations, self._sample_orientations),
-            'interpolate_orientations': (
-                srv.InterpolateOrientations, self._interpolate_orientations),
-            'average_orientations': (srv.AverageOrientations, self._average_orientations),
-            'nearest_orientation': (srv.NearestOrientation, self._nearest_orientation),
-        }
-        self._services = [
-            self.create_service(srv_type, '~/' + name, self._serve(name, srv_type, handler))
-            for name, (srv_type, handler) in handlers.items()]
+        self._samples_publisher = self.create_publisher(PoseArray, '~/' + SAMPLES_TOPIC, SAMPLES_QOS)
+        # The handler of service `name` is the method `_name`.
+        for name, srv_type in SERVICE_TYPES.items():
+            self.create_service(
+                srv_type, '~/' + name, self._serve(name, srv_type, getattr(self, '_' + name)))
 
         self._publish_samples(self._configured_samples())
         self._restart_timer()
         self.get_logger().info(
-            f'offering {len(self._services)} services under {self.get_fully_qualified_name()}/'
-            f' ({", ".join(handlers)}); publishing {self._publisher.topic_name} '
+            f'offering {len(SERVICE_TYPES)} services under {self.get_fully_qualified_name()}/'
+            f' ({", ".join(SERVICE_TYPES)}); publishing {self._samples_publisher.topic_name} '
             f'(latched); parameters: {self._describe_settings()}')
 
     # ---------------------------------------------------------------- the one request wrapper
 
     def _serve(self, name, srv_type, handler):
-        """Wrap ``handler(request, response, notes)`` into a service callback.
+        """
+        Wrap ``handler(request, response, notes)`` into a service callback.
 
         ``ValueError`` means bad input: the client gets ``success: false`` with the message,
         a throttled warning is logged, and the node keeps serving. ``notes`` collects remarks
@@ -316,7 +293,7 @@ class QuatToolsNode(Node):
         quats = self._sample(request.count, method, rng, center, max_angle)
         response.poses = self._pose_array(quats)
         if request.publish:
-            self._publisher.publish(response.poses)
+            self._samples_publisher.publish(response.poses)
 
     def _interpolate_orientations(self, request, response, notes):
         a = self._quaternion(request.a, 'a', notes)
@@ -377,14 +354,14 @@ class QuatToolsNode(Node):
         return self._sample(settings.sample_count, settings.sampling_method, self._rng)
 
     def _publish_samples(self, quats):
-        self._publisher.publish(self._pose_array(quats))
+        self._samples_publisher.publish(self._pose_array(quats))
 
     def _restart_timer(self):
-        if self._timer is not None:
-            self.destroy_timer(self._timer)
-            self._timer = None
+        if self._publish_timer is not None:
+            self.destroy_timer(self._publish_timer)
+            self._publish_timer = None
         if self.settings.publish_period > 0.0:
-            self._timer = self.create_timer(
+            self._publish_timer = self.create_timer(
                 self.settings.publish_period,
                 lambda: self._publish_samples(self._configured_samples()))
 

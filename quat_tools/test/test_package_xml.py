@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""package.xml checks (ament_xmllint is not on the wheel index).
+"""
+package.xml checks (ament_xmllint is not on the wheel index).
 
 catkin_pkg's parser enforces the format-3 rules that rosdep and colcon rely on (required tags,
 valid e-mail, known dependency tags); on top of that the element order of the format-3 schema
@@ -27,7 +28,7 @@ from catkin_pkg.package import parse_package
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-PACKAGE_XMLS = [REPO / 'quat_tools' / 'package.xml', REPO / 'quat_tools_interfaces' / 'package.xml']
+PACKAGE_XMLS = [REPO / name / 'package.xml' for name in ('quat_tools', 'quat_tools_interfaces')]
 
 # Element order of http://download.ros.org/schema/package_format3.xsd (a sequence of groups).
 SCHEMA_ORDER = [

@@ -1,0 +1,78 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+A synchronous client for the quat_tools services, for scripts, tests and benchmarks.
+
+It keeps one warm client per service and one persistent executor, and waits for each answer
+with a ``spin_once`` loop. (Calling ``rclpy.spin_until_future_complete`` again and again on one
+node slows down with every call in rclpy 7.1 and eventually stops receiving responses.)
+
+Example::
+
+    rclpy.init()
+    node = rclpy.create_node('my_planner')
+    caller = ServiceCaller(node)
+    response = caller.call('quaternion_to_matrix', quaternion=Quaternion(z=1.0, w=1.0))
+"""
+
+import time
+
+from rclpy.executors import SingleThreadedExecutor
+
+from quat_tools.services import NODE_NAME, SERVICE_TYPES
+
+
+class ServiceCaller:
+    """Call the services of one quat_tools node by their short names."""
+
+    def __init__(self, node, server=NODE_NAME, executor=None):
+        """Use ``node`` for the clients; ``server`` is the node's name or full path."""
+        self.node = node
+        self.prefix = server if server.startswith('/') else '/' + server
+        self.executor = executor or SingleThreadedExecutor(context=node.context)
+        self.executor.add_node(node)
+        self._clients = {}
+
+    def client(self, name):
+        """Return the warm client of service ``name`` (e.g. 'quaternion_to_matrix')."""
+        if name not in self._clients:
+            self._clients[name] = self.node.create_client(
+                SERVICE_TYPES[name], f'{self.prefix}/{name}')
+        return self._clients[name]
+
+    def wait_for_service(self, name, timeout_sec=10.0):
+        """Return True once service ``name`` is available, False after ``timeout_sec``."""
+        return self.client(name).wait_for_service(timeout_sec=timeout_sec)
+
+    def call(self, name, request=None, timeout_sec=5.0, **fields):
+        """
+        Call service ``name`` with ``request`` or a request built from ``fields``.
+
+        Raises ``TimeoutError`` when the service is not there or does not answer in time.
+        """
+        client = self.client(name)
+        if request is None:
+            request = SERVICE_TYPES[name].Request(**fields)
+        deadline = time.monotonic() + timeout_sec
+        if not client.service_is_ready() and not client.wait_for_service(timeout_sec):
+            raise TimeoutError(f'service {client.srv_name} is not available')
+        future = client.call_async(request)
+        while not future.done():
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                client.remove_pending_request(future)
+                raise TimeoutError(f'no answer from {client.srv_name} in {timeout_sec} s')
+            self.executor.spin_once(timeout_sec=min(remaining, 0.1))
+        return future.result()

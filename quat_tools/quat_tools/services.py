@@ -1,0 +1,52 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+
+"""
+The node's ROS interface in one place: service names and types, the topic and its QoS.
+
+Used by the node (:mod:`quat_tools.node`) and by clients (:mod:`quat_tools.client`), so the two
+can never disagree. Names are private to the node: ``~/quaternion_to_matrix`` is
+``/quat_tools/quaternion_to_matrix`` for the default node name.
+"""
+
+from quat_tools_interfaces import srv
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+NODE_NAME = 'quat_tools'
+
+SERVICE_TYPES = {
+    'quaternion_to_matrix': srv.QuaternionToMatrix,
+    'matrix_to_quaternion': srv.MatrixToQuaternion,
+    'quaternion_to_axis_angle': srv.QuaternionToAxisAngle,
+    'axis_angle_to_quaternion': srv.AxisAngleToQuaternion,
+    'matrix_to_axis_angle': srv.MatrixToAxisAngle,
+    'axis_angle_to_matrix': srv.AxisAngleToMatrix,
+    'quaternion_to_euler': srv.QuaternionToEuler,
+    'euler_to_quaternion': srv.EulerToQuaternion,
+    'compose_orientations': srv.ComposeOrientations,
+    'orientation_distance': srv.OrientationDistance,
+    'sample_orientations': srv.SampleOrientations,
+    'interpolate_orientations': srv.InterpolateOrientations,
+    'average_orientations': srv.AverageOrientations,
+    'nearest_orientation': srv.NearestOrientation,
+}
+
+SAMPLES_TOPIC = 'sampled_orientations'
+
+# Reliable and latched (transient local, depth 1): a planner that subscribes late still gets
+# the latest set. Subscribers must ask for transient local durability to receive it.
+SAMPLES_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -1,0 +1,75 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Start and stop the installed quat_tools node as a child process (tests and benchmarks)."""
+
+import os
+from pathlib import Path
+import signal
+import subprocess
+import tempfile
+
+from ament_index_python.packages import get_package_prefix, get_package_share_directory
+
+
+def node_executable():
+    """Return the path of the installed quat_tools_node."""
+    return str(Path(get_package_prefix('quat_tools')) / 'lib' / 'quat_tools' / 'quat_tools_node')
+
+
+def default_params_file():
+    """Return the installed config/quat_tools.yaml."""
+    return str(Path(get_package_share_directory('quat_tools')) / 'config' / 'quat_tools.yaml')
+
+
+class NodeProcess:
+    """The node in a child process on this run's ROS_DOMAIN_ID, discovery on localhost only."""
+
+    def __init__(self, *ros_args, name=None):
+        """Start the node; ``ros_args`` are extra ``--ros-args`` items (e.g. '-p', 'seed:=3')."""
+        env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+                   PYTHONUNBUFFERED='1')
+        assert 'ROS_DOMAIN_ID' in env, 'set ROS_DOMAIN_ID for every ROS process'
+        args = ['--ros-args', '--params-file', default_params_file(), *ros_args]
+        if name is not None:
+            args += ['-r', f'__node:={name}']
+        self._log = tempfile.TemporaryFile(mode='w+')
+        self.process = subprocess.Popen(
+            [node_executable(), *args], env=env, stdout=self._log, stderr=subprocess.STDOUT)
+
+    @property
+    def pid(self):
+        """Return the process id of the node."""
+        return self.process.pid
+
+    def alive(self):
+        """Return True while the node process runs."""
+        return self.process.poll() is None
+
+    def output(self):
+        """Return everything the node printed so far."""
+        self._log.flush()
+        self._log.seek(0)
+        return self._log.read()
+
+    def stop(self, sig=signal.SIGINT, timeout=5.0):
+        """Send ``sig``, wait up to ``timeout`` s (then kill); return the exit code."""
+        if self.alive():
+            self.process.send_signal(sig)
+            try:
+                self.process.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        return self.process.returncode
