@@ -38,6 +38,8 @@ from quat_tools.services import SAMPLES_QOS, SAMPLES_TOPIC, SERVICE_TYPES
 
 SAMPLING_METHODS = ('random', 'super_fibonacci')
 MAX_SAMPLE_COUNT_LIMIT = 1_000_000
+# Quaternions shorter than this are refused as zero: their direction is noise, not intent.
+ZERO_NORM = 1e-12
 
 
 def _integer(description, low, high):
@@ -181,6 +183,9 @@ class QuatToolsNode(Node):
             unit, norm = so3.normalize(quats, return_norm=True)
         except ValueError as error:
             raise ValueError(f'`{field}`: {error}') from None
+        if np.any(norm < ZERO_NORM):
+            raise ValueError(f'`{field}` is a zero quaternion: norm {np.min(norm):.3g} < '
+                             f'{ZERO_NORM:g}')
         off = np.abs(norm - 1.0) > self.settings.quaternion_norm_tolerance
         if np.any(off):
             if quats.ndim == 1:
