@@ -151,8 +151,10 @@ def test_quaternion_to_euler_all_tf_conventions(caller):
         response = assert_ok(caller.call(
             'quaternion_to_euler', quaternion=to_msg(q * scale), axes=axes))
         expected_matrix = Rotation.from_quat(q).as_matrix()
-        np.testing.assert_allclose(
-            t3d_euler.euler2mat(*response.angles, axes), expected_matrix, atol=1e-9)
+        # Within the gimbal-lock threshold (1e-7 rad of the singular middle angle) the answer
+        # sets the third angle to 0, which is off the input rotation by at most that much.
+        np.testing.assert_allclose(t3d_euler.euler2mat(*response.angles, axes), expected_matrix,
+                                   atol=1e-6 if response.gimbal_lock else 1e-9)
         expected = t3d_euler.quat2euler(np.roll(q, 1), axes)
         if not response.gimbal_lock and not near_gimbal_lock(axes, expected[1]):
             assert_angles_equal_mod_2pi(response.angles, expected)
