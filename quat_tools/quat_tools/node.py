@@ -122,7 +122,8 @@ class QuatToolsNode(Node):
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
 
-        self._samples_publisher = self.create_publisher(PoseArray, '~/' + SAMPLES_TOPIC, SAMPLES_QOS)
+        self._samples_publisher = self.create_publisher(
+            PoseArray, '~/' + SAMPLES_TOPIC, SAMPLES_QOS)
         # The handler of service `name` is the method `_name`.
         for name, srv_type in SERVICE_TYPES.items():
             self.create_service(

@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Every class of bad input gets success=false and a message that names it; the node keeps serving."""
+"""Every class of bad input gets success=false and a message naming it; the node keeps serving."""
 
 import math
 

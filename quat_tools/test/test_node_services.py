@@ -170,7 +170,8 @@ def test_quaternion_to_euler_default_and_scipy_style(caller):
         default = assert_ok(caller.call('quaternion_to_euler', quaternion=to_msg(q)))
         assert_angles_equal_mod_2pi(default.angles, Rotation.from_quat(q).as_euler('xyz'))
         for seq in ('xyz', 'ZYX', 'zxz', 'YXY'):
-            response = assert_ok(caller.call('quaternion_to_euler', quaternion=to_msg(q), axes=seq))
+            response = assert_ok(
+                caller.call('quaternion_to_euler', quaternion=to_msg(q), axes=seq))
             assert_angles_equal_mod_2pi(response.angles, Rotation.from_quat(q).as_euler(seq))
 
 

@@ -98,7 +98,8 @@ class Parameters:
         return future.result()
 
     def set(self, name, value):
-        request = SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()])
+        message = Parameter(name, value=value).to_parameter_msg()
+        request = SetParameters.Request(parameters=[message])
         result = self._call(self.set_client, request).results[0]
         return result.successful, result.reason
 

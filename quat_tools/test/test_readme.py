@@ -70,7 +70,8 @@ def test_readme_lists_every_service():
 
 
 @pytest.mark.parametrize('service,type_name,request_yaml', SERVICE_CALLS,
-                         ids=[f'{i}-{c[0].rsplit("/", 1)[1]}' for i, c in enumerate(SERVICE_CALLS)])
+                         ids=[f'{i}-{c[0].rsplit("/", 1)[1]}'
+                              for i, c in enumerate(SERVICE_CALLS)])
 def test_service_call_line(caller, service, type_name, request_yaml):
     from quat_tools.services import SERVICE_TYPES
     srv_type = import_type(type_name)
@@ -90,7 +91,8 @@ def test_topic_echo_line(node_process):
         assert import_type(type_name).__name__ == 'PoseArray'
 
 
-@pytest.mark.parametrize('code', PYTHON_BLOCKS, ids=[f'block{i}' for i in range(len(PYTHON_BLOCKS))])
+@pytest.mark.parametrize('code', PYTHON_BLOCKS,
+                         ids=[f'block{i}' for i in range(len(PYTHON_BLOCKS))])
 def test_python_block_runs(node_process, code):
     result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                             timeout=60)

@@ -1,0 +1,148 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""slerp, interpolate, average and nearest compared with scipy and geometry."""
+
+import math
+
+import numpy as np
+import pytest
+from quat_tools import so3
+from scipy.spatial.transform import Rotation, Slerp
+
+pytestmark = pytest.mark.filterwarnings('error')
+
+
+def assert_same_rotation(q_ours, q_ref, atol=1e-12):
+    q_ref = q_ref / np.linalg.norm(q_ref, axis=-1, keepdims=True)
+    error = np.minimum(np.abs(q_ours - q_ref).max(axis=-1), np.abs(q_ours + q_ref).max(axis=-1))
+    assert error.max() <= atol
+
+
+def test_slerp_matches_scipy():
+    rng = np.random.default_rng(1)
+    q0s = Rotation.random(50, random_state=2).as_quat()
+    q1s = Rotation.random(50, random_state=3).as_quat()
+    t = np.linspace(0.0, 1.0, 11)
+    for q0, q1 in zip(q0s, q1s):
+        oracle = Slerp([0.0, 1.0], Rotation.from_quat([q0, q1]))(t).as_quat()
+        sign = rng.choice([-1.0, 1.0])
+        ours = so3.slerp(q0 * 2.0, q1 * sign, t)
+        assert ours.shape == (11, 4)
+        assert_same_rotation(ours, oracle, atol=1e-12)
+
+
+def test_slerp_shapes_and_scalar_t():
+    q0 = Rotation.random(3, random_state=4).as_quat()
+    q1 = Rotation.random(3, random_state=5).as_quat()
+    assert so3.slerp(q0, q1, 0.3).shape == (3, 4)
+    assert so3.slerp(q0, q1, [0.0, 0.5]).shape == (2, 3, 4)
+    assert_same_rotation(so3.slerp(q0, q1, 0.0), q0)
+    assert_same_rotation(so3.slerp(q0, q1, 1.0), q1)
+
+
+def test_slerp_stable_for_nearly_equal_and_opposite():
+    q0 = Rotation.random(random_state=6).as_quat()
+    delta = Rotation.from_rotvec([1e-12, 0.0, 0.0])
+    q1 = (Rotation.from_quat(q0) * delta).as_quat()
+    for other in (q1, -q1, q0, -q0):
+        path = so3.slerp(q0, other, np.linspace(0.0, 1.0, 5))
+        assert np.all(np.isfinite(path))
+        assert so3.distance(path[0], q0) < 1e-11
+        assert np.all(so3.distance(path, q0) <= 1e-11)
+
+
+def test_interpolate_equal_steps_on_geodesic():
+    a = Rotation.random(random_state=7).as_quat()
+    b = Rotation.random(random_state=8).as_quat()
+    total = Rotation.from_quat(a).inv() * Rotation.from_quat(b)
+    total = total.magnitude()
+    for path in (so3.interpolate(a, b, n=17), so3.interpolate(a, b, max_step=0.05)):
+        steps = so3.distance(path[:-1], path[1:])
+        np.testing.assert_allclose(steps, steps[0], atol=1e-9)
+        assert_same_rotation(path[:1], a, atol=1e-15)
+        assert_same_rotation(path[-1:], b, atol=1e-15)
+        along = so3.distance(a, path) + so3.distance(path, b)
+        np.testing.assert_allclose(along, total, atol=1e-9)
+    path = so3.interpolate(a, b, max_step=0.05)
+    assert len(path) == math.ceil(total / 0.05) + 1
+    assert np.all(so3.distance(path[:-1], path[1:]) <= 0.05 + 1e-12)
+    assert len(so3.interpolate(a, a, max_step=0.1)) == 2
+
+
+def test_interpolate_errors():
+    a, b = [0.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.0]
+    with pytest.raises(ValueError, match='exactly one'):
+        so3.interpolate(a, b)
+    with pytest.raises(ValueError, match='exactly one'):
+        so3.interpolate(a, b, n=3, max_step=0.1)
+    for bad in (1, 0, -2, 2.5, True):
+        with pytest.raises(ValueError, match='`n`'):
+            so3.interpolate(a, b, n=bad)
+    for bad in (0.0, -1.0, math.nan, math.inf):
+        with pytest.raises(ValueError, match='`max_step`'):
+            so3.interpolate(a, b, max_step=bad)
+    with pytest.raises(ValueError, match='`q0`.*shape'):
+        so3.interpolate([a, a], b, n=3)
+    with pytest.raises(ValueError, match='`t`.*finite'):
+        so3.slerp(a, b, math.nan)
+
+
+def test_average_matches_scipy_mean():
+    rng = np.random.default_rng(9)
+    center = Rotation.random(random_state=10)
+    qs = (center * Rotation.from_rotvec(rng.normal(scale=0.3, size=(40, 3)))).as_quat()
+    weights = rng.uniform(0.0, 2.0, size=40)
+    assert_same_rotation(so3.average(qs)[None], Rotation.from_quat(qs).mean().as_quat()[None],
+                         atol=1e-12)
+    assert_same_rotation(so3.average(qs, weights)[None],
+                         Rotation.from_quat(qs).mean(weights=weights).as_quat()[None],
+                         atol=1e-12)
+    flipped = qs * rng.choice([-1.0, 1.0], size=(40, 1)) * rng.uniform(0.5, 3, size=(40, 1))
+    assert_same_rotation(so3.average(flipped, weights)[None], so3.average(qs, weights)[None],
+                         atol=1e-12)
+    batch = np.stack([qs, qs[::-1]], axis=1)  # shape (40, 2, 4)
+    assert so3.average(batch).shape == (2, 4)
+
+
+def test_average_errors():
+    qs = Rotation.random(3, random_state=11).as_quat()
+    with pytest.raises(ValueError, match='n >= 1'):
+        so3.average(np.zeros((0, 4)))
+    with pytest.raises(ValueError, match=r'`weights`.*shape \(3,\)'):
+        so3.average(qs, [1.0, 2.0])
+    with pytest.raises(ValueError, match='>= 0'):
+        so3.average(qs, [1.0, -1.0, 1.0])
+    with pytest.raises(ValueError, match='all zeros'):
+        so3.average(qs, [0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match='finite'):
+        so3.average(qs, [1.0, math.nan, 1.0])
+    qs[1, 2] = math.nan
+    with pytest.raises(ValueError, match='finite'):
+        so3.average(qs)
+
+
+def test_nearest():
+    candidates = Rotation.random(500, random_state=12).as_quat()
+    query = Rotation.random(random_state=13).as_quat()
+    index, angle, angles = so3.nearest(query, candidates)
+    oracle = (Rotation.from_quat(query).inv() * Rotation.from_quat(candidates)).magnitude()
+    np.testing.assert_allclose(angles, oracle, atol=1e-13)
+    assert index == int(np.argmin(oracle))
+    assert angle == pytest.approx(oracle.min(), abs=1e-13)
+    queries = Rotation.random(7, random_state=14).as_quat()
+    index, angle, angles = so3.nearest(queries, candidates)
+    assert index.shape == (7,) and angle.shape == (7,) and angles.shape == (7, 500)
+    with pytest.raises(ValueError, match='`candidates`'):
+        so3.nearest(query, np.zeros((0, 4)))
