@@ -38,6 +38,7 @@ setup(
     entry_points={
         'console_scripts': [
             'quat_tools_node = quat_tools.node:main',
+            'quat_tools_cli = quat_tools.cli:main',
         ],
     },
 )

@@ -16,6 +16,7 @@
 # One entry point for setting up, building, running and testing the workspace.
 #
 #   tools/workspace.sh run    build (once) and start the node with the default config
+#   tools/workspace.sh cli    call a service / read the topic of a running node (quat_tools_cli)
 #   tools/workspace.sh test   build (once) and run every test; pytest's summary line comes last
 #   tools/workspace.sh bench  build (once) and run the benchmarks in bench/
 #   tools/workspace.sh soak   build (once) and run the long reliability run (not in CI)
@@ -115,6 +116,11 @@ case "$cmd" in
     exec "$ROOT/install/quat_tools/lib/quat_tools/quat_tools_node" \
       --ros-args --params-file "$config" "$@"
     ;;
+  cli)
+    build
+    export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-0}
+    exec "$ROOT/install/quat_tools/lib/quat_tools/quat_tools_cli" "$@"
+    ;;
   test)
     build
     pick_test_domain
@@ -138,7 +144,7 @@ case "$cmd" in
     build
     ;;
   *)
-    echo "usage: $0 {run|test|bench|soak|build} [args...]" >&2
+    echo "usage: $0 {run|cli|test|bench|soak|build} [args...]" >&2
     exit 2
     ;;
 esac

@@ -16,51 +16,27 @@
 The README's examples run: every `ros2 service call` line, the topic line, every Python block.
 
 There is no ros2 CLI in the pip environment, so this test stands in for it: it parses each
-`ros2 service call SERVICE TYPE 'YAML'` line, fills the request from the YAML with a generic
-field setter (as `ros2 service call` does), calls the running node and asserts success. A
-misspelled field, a wrong type name or a wrong service name fails here.
+`ros2 service call SERVICE TYPE 'YAML'` line, fills the request from the YAML with the generic
+field setter of quat_tools_cli (as `ros2 service call` does), calls the running node and asserts
+success. A misspelled field, a wrong type name or a wrong service name fails here. The
+`tools/workspace.sh cli` lines run the installed quat_tools_cli itself.
 """
 
-import importlib
 from pathlib import Path
 import re
+import shlex
 import subprocess
 import sys
 
 import pytest
+from quat_tools.cli import fill_message, import_type
 import yaml
 
 README = (Path(__file__).resolve().parents[2] / 'README.md').read_text()
 SERVICE_CALLS = re.findall(r"^ros2 service call (\S+) (\S+) '(.*)'$", README, re.MULTILINE)
 TOPIC_ECHOS = re.findall(r'^ros2 topic echo .*?(/\S+) (\S+)$', README, re.MULTILINE)
+CLI_LINES = re.findall(r'^tools/workspace\.sh cli (.*)$', README, re.MULTILINE)
 PYTHON_BLOCKS = re.findall(r'^```python\n(.*?)^```$', README, re.MULTILINE | re.DOTALL)
-
-
-def import_type(name):
-    """Return the class of 'pkg/srv/Name', 'pkg/msg/Name' or 'pkg/Name' (a message)."""
-    parts = name.split('/')
-    package, kind, type_name = parts if len(parts) == 3 else (parts[0], 'msg', parts[1])
-    return getattr(importlib.import_module(f'{package}.{kind}'), type_name)
-
-
-def fill(message, values):
-    """Set the fields of ``message`` from a YAML mapping, like ``ros2 service call``."""
-    field_types = message.get_fields_and_field_types()
-    for name, value in values.items():
-        assert name in field_types, f'{type(message).__name__} has no field {name!r}'
-        field_type = field_types[name]
-        nested = re.fullmatch(r'(?:sequence<)?([a-z0-9_]+/[A-Za-z0-9]+)>?', field_type)
-        if nested and isinstance(value, dict):
-            fill(getattr(message, name), value)
-        elif nested and isinstance(value, list):
-            element_type = import_type(nested.group(1))
-            setattr(message, name, [fill(element_type(), v) for v in value])
-        elif 'double' in field_type or 'float' in field_type:
-            setattr(message, name, [float(v) for v in value] if isinstance(value, list)
-                    else float(value))
-        else:
-            setattr(message, name, value)
-    return message
 
 
 def test_readme_lists_every_service():
@@ -78,9 +54,20 @@ def test_service_call_line(caller, service, type_name, request_yaml):
     name = service.rsplit('/', 1)[1]
     assert service == f'/quat_tools/{name}'
     assert SERVICE_TYPES[name] is srv_type, f'{type_name} is not the type of {service}'
-    request = fill(srv_type.Request(), yaml.safe_load(request_yaml))
+    request = fill_message(srv_type.Request(), yaml.safe_load(request_yaml))
     response = caller.call(name, request)
     assert response.success, response.message
+
+
+@pytest.mark.parametrize('arguments', CLI_LINES)
+def test_cli_line(node_process, arguments):
+    from node_harness import node_executable
+    cli = node_executable().replace('quat_tools_node', 'quat_tools_cli')
+    result = subprocess.run([cli, *shlex.split(arguments)], capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 0, result.stdout + result.stderr
+    printed = yaml.safe_load(result.stdout)
+    assert printed.get('success', True) and (printed.get('count', 1) > 0), printed
 
 
 def test_topic_echo_line(node_process):
@@ -109,3 +96,15 @@ def test_rviz_config_shows_the_topic_in_frame_map():
     assert display['Topic']['Value'] == f'/quat_tools/{SAMPLES_TOPIC}'
     assert display['Topic']['Durability Policy'] == 'Transient Local'
     assert SAMPLES_QOS.durability.name == 'TRANSIENT_LOCAL'
+
+
+def test_cli_names_a_misspelled_field_and_a_refused_request(node_process):
+    from node_harness import node_executable
+    cli = node_executable().replace('quat_tools_node', 'quat_tools_cli')
+    misspelled = subprocess.run([cli, 'call', 'quaternion_to_matrix', '{quaternon: {w: 1.0}}'],
+                                capture_output=True, text=True, timeout=60)
+    assert misspelled.returncode == 2 and "no field 'quaternon'" in misspelled.stderr
+    refused = subprocess.run([cli, 'call', 'quaternion_to_matrix', '{quaternion: {w: 0.0}}'],
+                             capture_output=True, text=True, timeout=60)
+    assert refused.returncode == 1
+    assert yaml.safe_load(refused.stdout)['success'] is False
