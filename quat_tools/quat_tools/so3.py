@@ -67,7 +67,10 @@ References
 
 """
 
+import functools
 import math
+import operator
+import types
 
 import numpy as np
 
@@ -151,14 +154,14 @@ def _check_finite(a, name):
             f'Expected `{name}` to be finite, got NaN or inf{_where_text(~np.isfinite(a))}.')
 
 
-def _single_floats(x, size):
+def _single_floats(x, size, allow_zero=False):
     """
     Return `x` as a list of `size` finite Python floats, or None.
 
     This recognizes the common single-rotation input (a list, tuple or 1-D
-    array of length `size`) so that it can take a plain-float fast path; any
-    other or invalid input returns None and goes through the array path,
-    which also produces the error messages.
+    array of length `size`; all zeros only with `allow_zero`) so that it can
+    take the plain-float path; any other or invalid input returns None and
+    goes through the array path, which also produces the error messages.
     """
     if type(x) is np.ndarray:
         if x.shape != (size,) or x.dtype.kind not in 'iuf':
@@ -169,13 +172,12 @@ def _single_floats(x, size):
     else:
         return None
     try:
-        values = [float(v) for v in values]
+        values = list(map(float, values))
     except (TypeError, ValueError):
         return None
-    for v in values:
-        if not math.isfinite(v):
-            return None
-    return values
+    if not all(map(math.isfinite, values)):
+        return None
+    return values if allow_zero or any(values) else None
 
 
 def _power_of_two_scale(maxabs):
@@ -183,41 +185,185 @@ def _power_of_two_scale(maxabs):
     return np.frexp(maxabs)[1]
 
 
-def _split_norm(a):
-    """
-    Euclidean norm and direction along the last axis, for finite `a`.
+# --------------------------------------------------------------------------
+# Operations the formulas are written over: numpy arrays or Python floats
+# --------------------------------------------------------------------------
+#
+# Every formula below is written once, as a function of a namespace `ops`
+# (_ARRAY_OPS or _FLOAT_OPS) and of components or vectors.  With _ARRAY_OPS
+# the components are arrays (vectors along the last axis); with _FLOAT_OPS
+# they are Python floats (vectors are lists) and the operations are those of
+# the math module, several times faster than numpy for a single rotation.
 
-    Returns ``(unit, norm)``.  Rows that are exactly zero give a zero `unit`
-    row and a zero `norm`.  The computation is exactly invariant under
+def _float_where(condition, if_true, if_false):
+    return if_true if condition else if_false
+
+
+def _float_sum_squares(values):
+    total = 0.0
+    for v in values:
+        total += v * v
+    return total
+
+
+def _float_scale(values, factor):
+    return [v * factor for v in values]
+
+
+def _float_add(a, b):
+    return list(map(operator.add, a, b))
+
+
+def _float_subtract(a, b):
+    return list(map(operator.sub, a, b))
+
+
+def _float_columns(values):
+    return values
+
+
+def _float_split_norm(values):
+    """Float version of :func:`_split_norm` (zero or extreme: via the array one)."""
+    result = _direct_unit(_FLOAT_OPS, values)
+    if result is None:
+        unit, norm = _split_norm(np.array(values))
+        return unit.tolist(), float(norm)
+    return result
+
+
+def _float_gram(m):
+    """``R^T R`` entries 00, 11, 22, 01, 02, 12 of a matrix of 9 floats, row major."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = m
+    return (r00 * r00 + r10 * r10 + r20 * r20, r01 * r01 + r11 * r11 + r21 * r21,
+            r02 * r02 + r12 * r12 + r22 * r22, r00 * r01 + r10 * r11 + r20 * r21,
+            r00 * r02 + r10 * r12 + r20 * r22, r01 * r02 + r11 * r12 + r21 * r22)
+
+
+def _array_all(condition):
+    return condition.all()
+
+
+def _array_sum_squares(a):
+    return np.einsum('...i,...i->...', a, a)
+
+
+def _array_scale(a, factor):
+    return a * np.asarray(factor)[..., None]
+
+
+def _array_columns(a):
+    return tuple(a[..., n] for n in range(a.shape[-1]))
+
+
+def _array_gram(m):
+    """``R^T R`` entries 00, 11, 22, 01, 02, 12 of matrices (..., 3, 3)."""
+    with np.errstate(over='ignore', invalid='ignore'):
+        gram = np.matmul(np.swapaxes(m, -1, -2), m)
+    return tuple(gram[..., i, j] for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)))
+
+
+def _array_max_of(*values):
+    return functools.reduce(np.maximum, values)
+
+
+def _array_any(condition):
+    return condition.any()
+
+
+def _array_component(a, n):
+    return a[..., n]
+
+
+def _array_select_rows(condition, row, vectors):
+    """`vectors` with the rows where `condition` holds replaced by `row`."""
+    if not condition.any():
+        return vectors
+    return np.where(condition[..., None], row, vectors)
+
+
+_FLOAT_OPS = types.SimpleNamespace(
+    atan2=math.atan2, hypot=math.hypot, sqrt=math.sqrt, sin=math.sin, cos=math.cos,
+    abs=abs, max_of=max, minimum=min, maximum=max, where=_float_where, any=bool, all=bool,
+    sum_squares=_float_sum_squares, scale=_float_scale, add=_float_add, subtract=_float_subtract,
+    columns=_float_columns, component=operator.getitem,
+    select_rows=_float_where, split_norm=_float_split_norm, gram=_float_gram)
+
+_ARRAY_OPS = types.SimpleNamespace(
+    atan2=np.arctan2, hypot=np.hypot, sqrt=np.sqrt, sin=np.sin, cos=np.cos,
+    abs=np.abs, max_of=_array_max_of, minimum=np.minimum, maximum=np.maximum, where=np.where, any=_array_any, all=_array_all,
+    sum_squares=_array_sum_squares, scale=_array_scale, add=np.add, subtract=np.subtract,
+    columns=_array_columns, component=_array_component, select_rows=_array_select_rows, split_norm=None,
+    gram=_array_gram)
+
+
+def _direct_unit(ops, a, sign=1.0):
+    """
+    Return ``(sign * a / |a|, |a|)`` along the last axis, or None.
+
+    None unless every squared norm lies in the safe range, where nothing
+    overflows or underflows harmfully, so the result is exactly invariant
+    under power-of-two scaling of `a`.
+    """
+    norm2 = ops.sum_squares(a)
+    if not (ops.all(norm2 >= _SAFE_NORM2_MIN) and ops.all(norm2 <= _SAFE_NORM2_MAX)):
+        return None
+    norm = ops.sqrt(norm2)
+    return ops.scale(a, sign / norm), norm
+
+
+def _split_norm(a, sign=1.0):
+    """
+    Euclidean norm and direction along the last axis, for finite arrays `a`.
+
+    Returns ``(sign * unit, norm)``.  Rows that are exactly zero give a zero
+    `unit` row and a zero `norm`.  The computation is exactly invariant under
     power-of-two scaling and never overflows or underflows in between; the
     returned `norm` itself may overflow to inf.
     """
-    norm2 = np.einsum('...i,...i->...', a, a)
-    if norm2.size == 0 or (norm2.min() >= _SAFE_NORM2_MIN and norm2.max() <= _SAFE_NORM2_MAX):
-        norm = np.sqrt(norm2)
-        return a / norm[..., None], norm
-    exponent = _power_of_two_scale(np.abs(a).max(axis=-1))
-    scaled = np.ldexp(a, -exponent[..., None])
-    scaled_norm = np.sqrt(np.einsum('...i,...i->...', scaled, scaled))
-    unit = scaled / np.where(scaled_norm == 0.0, 1.0, scaled_norm)[..., None]
+    result = _direct_unit(_ARRAY_OPS, a, sign)
+    if result is not None:
+        return result
+    maxabs = np.abs(a).max(axis=-1)
+    exponent = _power_of_two_scale(maxabs)
+    zero = (maxabs == 0.0)[..., None]
+    # Scaled rows have squared norms in [0.25, 4); zero rows get a stand-in.
+    unit, scaled_norm = _direct_unit(
+        _ARRAY_OPS, np.where(zero, 1.0, np.ldexp(a, -exponent[..., None])), sign)
     with np.errstate(over='ignore'):
         norm = np.ldexp(scaled_norm, exponent)
-    return unit, norm
+    return np.where(zero, 0.0, unit), np.where(zero[..., 0], 0.0, norm)
+
+
+_ARRAY_OPS.split_norm = _split_norm
+
+
+def _canonical_sign(ops, q):
+    """
+    Return the factor, +1.0 or -1.0, that makes quaternions `q` canonical.
+
+    That is the sign of ``w`` or, where ``w == 0``, of the first non-zero of
+    ``x, y, z``.  Applying it gives ``|w|`` as the scalar part.
+    """
+    key = w = ops.component(q, 3)
+    if ops.any(w == 0.0):
+        x, y, z = (ops.component(q, n) for n in range(3))
+        key = ops.where(w != 0.0, w, ops.where(x != 0.0, x, ops.where(y != 0.0, y, z)))
+    return ops.where(key < 0.0, -1.0, 1.0)
 
 
 def _canonicalize_unit(q):
     """Canonical sign of unit quaternions `q` (modified in place and returned)."""
-    w = q[..., 3]
-    np.multiply(q, np.where(w < 0.0, -1.0, 1.0)[..., None], out=q)
-    zero_w = w == 0.0
-    if zero_w.any():
-        rows = q[zero_w]
-        vector = rows[:, :3]
-        first_nonzero = vector[np.arange(len(rows)), (vector != 0.0).argmax(axis=1)]
-        rows *= np.where(first_nonzero < 0.0, -1.0, 1.0)[:, None]
-        rows[:, 3] = 0.0  # turn a possible -0.0 into +0.0
-        q[zero_w] = rows
+    sign = _canonical_sign(_ARRAY_OPS, q)
+    np.multiply(q[..., :3], sign[..., None], out=q[..., :3])
+    np.abs(q[..., 3], out=q[..., 3])  # also turns a possible -0.0 into +0.0
     return q
+
+
+def _canonical_floats(q):
+    """Canonical sign of a unit quaternion [x, y, z, w] of Python floats."""
+    sign = _canonical_sign(_FLOAT_OPS, q)
+    x, y, z, w = q
+    return [x * sign, y * sign, z * sign, abs(w)]
 
 
 def _unit_quat(q, name, canonical=True, return_norm=False):
@@ -230,9 +376,9 @@ def _unit_quat(q, name, canonical=True, return_norm=False):
     `return_norm`, also return the norms (which may overflow to inf).
     """
     a = _as_array(q, name, (4,))
-    norm2 = np.einsum('...i,...i->...', a, a)
-    exponent = 0
-    if norm2.size and not (norm2.min() >= _SAFE_NORM2_MIN and norm2.max() <= _SAFE_NORM2_MAX):
+    sign = _canonical_sign(_ARRAY_OPS, a) if canonical else 1.0
+    result = _direct_unit(_ARRAY_OPS, a, sign)
+    if result is None:
         # Rare: extreme magnitudes, zeros or non-finite values.
         _check_finite(a, name)
         maxabs = np.abs(a).max(axis=-1)
@@ -240,55 +386,17 @@ def _unit_quat(q, name, canonical=True, return_norm=False):
             raise ValueError(
                 f'Expected `{name}` to have non-zero norm, got a zero quaternion'
                 f'{_where_text(maxabs == 0.0)}.')
-        exponent = _power_of_two_scale(maxabs)
-        a = np.ldexp(a, -exponent[..., None])
-        norm2 = np.einsum('...i,...i->...', a, a)
-    norm = np.sqrt(norm2)
-    inverse_norm = np.asarray(1.0 / norm)
-    if canonical:
-        np.negative(inverse_norm, out=inverse_norm, where=a[..., 3] < 0.0)
-    unit = a * inverse_norm[..., None]
+        result = _split_norm(a, sign)
+    unit, norm = result
     if canonical and (unit[..., 3] == 0.0).any():
+        # w == 0 (or underflowed to 0): the sign is decided by x, y, z.
         _canonicalize_unit(unit)
-    if not return_norm:
-        return unit
-    with np.errstate(over='ignore'):
-        return unit, np.ldexp(norm, exponent)
-
-
-def _unit_floats(values):
-    """Normalize a list of finite floats (scale invariant); None if all zero."""
-    norm2 = 0.0
-    for v in values:
-        norm2 += v * v
-    if not _SAFE_NORM2_MIN <= norm2 <= _SAFE_NORM2_MAX:
-        maxabs = max(abs(v) for v in values)
-        if maxabs == 0.0:
-            return None
-        exponent = math.frexp(maxabs)[1]
-        values = [math.ldexp(v, -exponent) for v in values]
-        norm2 = 0.0
-        for v in values:
-            norm2 += v * v
-    inverse_norm = 1.0 / math.sqrt(norm2)
-    return [v * inverse_norm for v in values]
+    return (unit, norm) if return_norm else unit
 
 
 def _canonical_unit_floats(values):
-    """Canonical unit quaternion [x, y, z, w] from 4 finite floats; None if zero."""
-    q = _unit_floats(values)
-    if q is None:
-        return None
-    if q[3] < 0.0:
-        q = [-v for v in q]
-    elif q[3] == 0.0:
-        for v in q[:3]:
-            if v != 0.0:
-                if v < 0.0:
-                    q = [-v for v in q]
-                break
-        q[3] = 0.0
-    return q
+    """Canonical unit quaternion [x, y, z, w] of 4 finite floats, not all zero."""
+    return _canonical_floats(_float_split_norm(values)[0])
 
 
 def _as_generator(rng):
@@ -422,7 +530,7 @@ def canonicalize(q):
     Parameters
     ----------
     q : array_like, shape (..., 4)
-        Quaternions ``[x, y, z, w]`` (normalized first).
+        Quaternions ``[x, y, z, w]`` to canonicalize (normalized first).
 
     Returns
     -------
@@ -447,7 +555,7 @@ def conjugate(q):
     Parameters
     ----------
     q : array_like, shape (..., 4)
-        Quaternions ``[x, y, z, w]``.
+        Quaternions ``[x, y, z, w]`` to conjugate.
 
     Returns
     -------
@@ -476,7 +584,7 @@ def inverse(q):
     Parameters
     ----------
     q : array_like, shape (..., 4)
-        Quaternions ``[x, y, z, w]``.
+        Quaternions ``[x, y, z, w]`` to invert.
 
     Returns
     -------
@@ -517,10 +625,8 @@ def multiply(p, q):
     p_single = _single_floats(p, 4)
     q_single = _single_floats(q, 4)
     if p_single is not None and q_single is not None:
-        p_unit = _unit_floats(p_single)
-        q_unit = _unit_floats(q_single)
-        if p_unit is not None and q_unit is not None:
-            return np.array(_canonical_unit_floats(_hamilton(p_unit, q_unit)))
+        return np.array(_canonical_unit_floats(
+            _hamilton(_float_split_norm(p_single)[0], _float_split_norm(q_single)[0])))
     p = _unit_quat(p, 'p', canonical=False)
     q = _unit_quat(q, 'q', canonical=False)
     lead = np.broadcast_shapes(p.shape[:-1], q.shape[:-1])
@@ -543,7 +649,7 @@ def compose(qs):
     Returns
     -------
     ndarray, shape (..., 4)
-        Canonical unit quaternion.
+        Canonical unit quaternion of the product.
 
     References
     ----------
@@ -610,7 +716,7 @@ def quat_to_matrix(q):
     Parameters
     ----------
     q : array_like, shape (..., 4)
-        Quaternions ``[x, y, z, w]`` (normalized first).
+        Quaternions ``[x, y, z, w]`` of the rotations (normalized first).
 
     Returns
     -------
@@ -626,9 +732,7 @@ def quat_to_matrix(q):
     """
     single = _single_floats(q, 4)
     if single is not None:
-        unit = _unit_floats(single)
-        if unit is not None:
-            return np.array(_matrix_entries(*unit)).reshape(3, 3)
+        return np.array(_matrix_entries(*_float_split_norm(single)[0])).reshape(3, 3)
     q = _unit_quat(q, 'q', canonical=False)
     return _blockwise(_matrix_block, q, (3, 3))
 
@@ -641,19 +745,28 @@ def _matrix_block(q):
     return matrix.reshape(-1, 3, 3)
 
 
+def _det3_entries(r00, r01, r02, r10, r11, r12, r20, r21, r22):
+    """Return the determinant of a 3x3 matrix given by its entries, row major."""
+    return (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20)
+            + r02 * (r10 * r21 - r11 * r20))
+
+
+def _matrix_entries_of(m):
+    """Return the nine entries (row major) of matrices (..., 3, 3) as arrays."""
+    return tuple(m[..., row, column] for row in range(3) for column in range(3))
+
+
 def _det3(m):
-    return (m[..., 0, 0] * (m[..., 1, 1] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 1])
-            - m[..., 0, 1] * (m[..., 1, 0] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 0])
-            + m[..., 0, 2] * (m[..., 1, 0] * m[..., 2, 1] - m[..., 1, 1] * m[..., 2, 0]))
+    return _det3_entries(*_matrix_entries_of(m))
 
 
-def _orthogonality_error(m):
-    with np.errstate(over='ignore', invalid='ignore'):
-        gram = np.matmul(np.swapaxes(m, -1, -2), m)
-        gram[..., 0, 0] -= 1.0
-        gram[..., 1, 1] -= 1.0
-        gram[..., 2, 2] -= 1.0
-        return np.abs(gram).max(axis=(-2, -1))
+def _orthogonality_error(ops, m):
+    """``max |R^T R - I|`` entry of matrices `m` (NaN if any entry is NaN)."""
+    g00, g11, g22, g01, g02, g12 = ops.gram(m)
+    # The diagonal first: for floats, max() passes over a NaN that follows an
+    # inf, and NaN off the diagonal comes only with an inf on it.
+    return ops.max_of(ops.abs(g00 - 1.0), ops.abs(g11 - 1.0), ops.abs(g22 - 1.0),
+                      ops.abs(g01), ops.abs(g02), ops.abs(g12))
 
 
 def orthogonality_error(R):
@@ -663,7 +776,7 @@ def orthogonality_error(R):
     Parameters
     ----------
     R : array_like, shape (..., 3, 3)
-        Finite matrices.
+        Finite matrices to measure.
 
     Returns
     -------
@@ -679,7 +792,7 @@ def orthogonality_error(R):
     """
     m = _as_array(R, 'R', (3, 3))
     _check_finite(m, 'R')
-    return _orthogonality_error(m)
+    return _orthogonality_error(_ARRAY_OPS, m)
 
 
 def _nearest_rotation(m):
@@ -705,7 +818,7 @@ def nearest_rotation(M):
     Parameters
     ----------
     M : array_like, shape (..., 3, 3)
-        Finite matrices.
+        Finite matrices to project.
 
     Returns
     -------
@@ -725,7 +838,7 @@ def _error_and_det_block(flat):
     """Orthogonality errors and determinants (n, 2) of matrices given as (n, 9)."""
     m = flat.reshape(-1, 3, 3)
     out = np.empty((len(m), 2))
-    out[:, 0] = _orthogonality_error(m)
+    out[:, 0] = _orthogonality_error(_ARRAY_OPS, m)
     with np.errstate(over='ignore', invalid='ignore'):
         out[:, 1] = _det3(m)
     return out
@@ -749,41 +862,28 @@ def _check_rotation_matrix(m, name, tolerance, project):
     return error
 
 
-def _shepperd_floats(m):
-    """Quaternion [x, y, z, w] (not normalized) of a rotation matrix, row major [2]_."""
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = m
-    trace = r00 + r11 + r22
-    pivot = max(trace, r00, r11, r22)
-    if pivot == trace:
-        return [r21 - r12, r02 - r20, r10 - r01, 1.0 + trace]
-    if pivot == r00:
-        return [1.0 + r00 - r11 - r22, r01 + r10, r02 + r20, r21 - r12]
-    if pivot == r11:
-        return [r01 + r10, 1.0 - r00 + r11 - r22, r12 + r21, r02 - r20]
-    return [r02 + r20, r12 + r21, 1.0 - r00 - r11 + r22, r10 - r01]
+def _shepperd_rows(r00, r01, r02, r10, r11, r12, r20, r21, r22):
+    """
+    Rows of ``K = 4 q q^T`` (order x, y, z, w) of a rotation matrix [2]_.
+
+    The entries of the symmetric matrix ``K`` are linear in ``R``; its row
+    with the largest diagonal entry ``4 q_i^2`` (the pivot, on the largest of
+    trace, R11, R22, R33) is ``4 q_i q``, the quaternion not normalized.
+    """
+    xy, xz, yz = r01 + r10, r02 + r20, r12 + r21
+    wx, wy, wz = r21 - r12, r02 - r20, r10 - r01
+    return ((1.0 + r00 - r11 - r22, xy, xz, wx),
+            (xy, 1.0 - r00 + r11 - r22, yz, wy),
+            (xz, yz, 1.0 - r00 - r11 + r22, wz),
+            (wx, wy, wz, 1.0 + r00 + r11 + r22))
 
 
 def _shepperd(m):
-    """
-    Quaternions (not normalized) of rotation matrices `m` (..., 3, 3) [2]_.
-
-    The symmetric matrix ``K = 4 q q^T`` (order x, y, z, w) has entries that
-    are linear in ``R``; its row with the largest diagonal entry ``4 q_i^2``
-    (pivot on the largest of trace, R11, R22, R33) is ``4 q_i q``.
-    """
-    r = m.reshape(m.shape[:-2] + (9,))
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = (r[..., i] for i in range(9))
+    """Quaternions (not normalized) of rotation matrices `m` (..., 3, 3)."""
     k = np.empty(m.shape[:-2] + (4, 4))
-    k[..., 0, 0] = 1.0 + r00 - r11 - r22
-    k[..., 1, 1] = 1.0 - r00 + r11 - r22
-    k[..., 2, 2] = 1.0 - r00 - r11 + r22
-    k[..., 3, 3] = 1.0 + r00 + r11 + r22
-    k[..., 3, 0] = k[..., 0, 3] = r21 - r12
-    k[..., 3, 1] = k[..., 1, 3] = r02 - r20
-    k[..., 3, 2] = k[..., 2, 3] = r10 - r01
-    k[..., 1, 0] = k[..., 0, 1] = r01 + r10
-    k[..., 2, 0] = k[..., 0, 2] = r02 + r20
-    k[..., 2, 1] = k[..., 1, 2] = r12 + r21
+    for i, row in enumerate(_shepperd_rows(*_matrix_entries_of(m))):
+        for j, entry in enumerate(row):
+            k[..., i, j] = entry
     pivot = k.diagonal(axis1=-2, axis2=-1).argmax(axis=-1)
     return np.take_along_axis(k, pivot[..., None, None], axis=-2)[..., 0, :]
 
@@ -861,31 +961,31 @@ def matrix_to_quat(R, tolerance=1e-3, project=False, return_error=False):
 
 def _matrix_to_quat_floats(m, tolerance):
     """Single-matrix fast path; None unless an exactly orthogonal rotation."""
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = m
-    det = (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20)
-           + r02 * (r10 * r21 - r11 * r20))
-    if not det > 0.0:
+    if not _det3_entries(*m) > 0.0:
         return None
-    columns = ((r00, r10, r20), (r01, r11, r21), (r02, r12, r22))
-    error = 0.0
-    for i in range(3):
-        for j in range(i, 3):
-            a, b = columns[i], columns[j]
-            dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-            error = max(error, abs(dot - (1.0 if i == j else 0.0)))
-    if not error <= min(tolerance, _PROJECT_ABOVE):
+    if not _orthogonality_error(_FLOAT_OPS, m) <= min(tolerance, _PROJECT_ABOVE):
         return None
-    return _canonical_unit_floats(_shepperd_floats(m))
+    rows = _shepperd_rows(*m)
+    diagonal = [row[i] for i, row in enumerate(rows)]
+    return _canonical_unit_floats(rows[diagonal.index(max(diagonal))])
 
 
-def _axis_angle_from_unit(q):
-    """Axis and angle of canonical unit quaternions (..., 4)."""
-    axis, sin_half = _split_norm(q[..., :3])
-    angle = 2.0 * np.arctan2(sin_half, q[..., 3])
-    identity = sin_half == 0.0
-    if identity.any():
-        axis[identity] = (1.0, 0.0, 0.0)
-    return axis, angle
+_X_AXIS = (1.0, 0.0, 0.0)
+
+
+def _axis_angle_from_unit(ops, vector, w):
+    """Axis and angle of canonical unit quaternions, given as vector part and w."""
+    axis, sin_half = ops.split_norm(vector)
+    angle = 2.0 * ops.atan2(sin_half, w)
+    return ops.select_rows(sin_half == 0.0, _X_AXIS, axis), angle
+
+
+def _quat_from_unit_axis_components(ops, axis, angle):
+    """Components [sin(angle/2) axis, cos(angle/2)] (unit axis, not canonical)."""
+    half = 0.5 * angle
+    sin_half = ops.sin(half)
+    x, y, z = ops.columns(axis)
+    return [x * sin_half, y * sin_half, z * sin_half, ops.cos(half)]
 
 
 def quat_to_axis_angle(q):
@@ -915,24 +1015,17 @@ def quat_to_axis_angle(q):
     single = _single_floats(q, 4)
     if single is not None:
         unit = _canonical_unit_floats(single)
-        if unit is not None:
-            x, y, z, w = unit
-            sin_half = math.hypot(x, y, z)
-            if sin_half == 0.0:
-                return np.array([1.0, 0.0, 0.0]), np.float64(0.0)
-            axis = _unit_floats([x, y, z])
-            return np.array(axis), np.float64(2.0 * math.atan2(sin_half, w))
-    return _axis_angle_from_unit(_unit_quat(q, 'q'))
+        axis, angle = _axis_angle_from_unit(_FLOAT_OPS, unit[:3], unit[3])
+        return np.array(axis), np.float64(angle)
+    unit = _unit_quat(q, 'q')
+    return _axis_angle_from_unit(_ARRAY_OPS, unit[..., :3], unit[..., 3])
 
 
 def _quat_from_unit_axis(axis, angle):
     """Canonical quaternions [sin(angle/2) axis, cos(angle/2)] (unit axis)."""
-    half = 0.5 * angle
-    q = np.empty(np.broadcast_shapes(axis.shape[:-1], half.shape) + (4,))
-    sin_half = np.sin(half)
-    q[..., 3] = np.cos(half)
-    np.multiply(axis, sin_half[..., None], out=q[..., :3])
-    return _canonicalize_unit(q)
+    lead = np.broadcast_shapes(axis.shape[:-1], np.shape(angle))
+    return _canonicalize_unit(
+        _stack_last(_quat_from_unit_axis_components(_ARRAY_OPS, axis, angle), lead))
 
 
 def axis_angle_to_quat(axis, angle):
@@ -960,13 +1053,9 @@ def axis_angle_to_quat(axis, angle):
 
     """
     axis_single = _single_floats(axis, 3)
-    if axis_single is not None and type(angle) in (float, int):
-        unit = _unit_floats(axis_single)
-        if unit is not None and math.isfinite(angle):
-            half = 0.5 * angle
-            s = math.sin(half)
-            return np.array(_canonical_unit_floats([unit[0] * s, unit[1] * s, unit[2] * s,
-                                                    math.cos(half)]))
+    if axis_single is not None and type(angle) in (float, int) and math.isfinite(angle):
+        return np.array(_canonical_floats(
+            _quat_from_unit_axis_components(_FLOAT_OPS, _float_split_norm(axis_single)[0], angle)))
     axis = _as_array(axis, 'axis', (3,))
     _check_finite(axis, 'axis')
     angle = _as_angle_array(angle, 'angle')
@@ -1047,7 +1136,7 @@ def quat_to_rotvec(q):
     Parameters
     ----------
     q : array_like, shape (..., 4)
-        Quaternions ``[x, y, z, w]`` (normalized first).
+        Quaternions ``[x, y, z, w]`` to convert (normalized first).
 
     Returns
     -------
@@ -1148,24 +1237,31 @@ def _intrinsic_setup(axes):
     return i, j, k, m, eps, proper, extrinsic, negative_middle
 
 
-def _euler_quat_parts(c1, s1, c2, s2, c3, s3, eps, proper):
+def _euler_quat_components(ops, t1, t2, t3, i, j, m, eps, proper):
     """
-    Components ``(q_i, q_j, q_m, w)`` of ``e_i(t1) e_j(t2) e_k(t3)``.
+    Components ``[x, y, z, w]`` of ``e_i(t1) e_j(t2) e_k(t3)`` (not canonical).
 
-    ``e_a(t) = cos(t/2) + sin(t/2) e_a``; ``cn, sn`` are ``cos, sin`` of
-    ``tn / 2``, ``m`` is the axis other than ``i, j`` and ``eps`` the sign of
-    ``(i, j, m)``; ``k == i`` for proper Euler, else ``k == m``.  Expanded with
-    the Hamilton product and ``e_i e_j = eps e_m`` [1]_.
+    ``e_a(t) = cos(t/2) + sin(t/2) e_a``; ``m`` is the axis other than
+    ``i, j`` and ``eps`` the sign of ``(i, j, m)``; ``k == i`` for proper
+    Euler, else ``k == m``.  Expanded with the Hamilton product and
+    ``e_i e_j = eps e_m`` [1]_.
     """
+    c1, s1 = ops.cos(0.5 * t1), ops.sin(0.5 * t1)
+    c2, s2 = ops.cos(0.5 * t2), ops.sin(0.5 * t2)
+    c3, s3 = ops.cos(0.5 * t3), ops.sin(0.5 * t3)
     if proper:
-        return (s1 * c2 * c3 + c1 * c2 * s3,
-                c1 * s2 * c3 + s1 * s2 * s3,
-                eps * (s1 * s2 * c3 - c1 * s2 * s3),
-                c1 * c2 * c3 - s1 * c2 * s3)
-    return (s1 * c2 * c3 + eps * c1 * s2 * s3,
-            c1 * s2 * c3 - eps * s1 * c2 * s3,
-            eps * s1 * s2 * c3 + c1 * c2 * s3,
-            c1 * c2 * c3 - eps * s1 * s2 * s3)
+        q_i = s1 * c2 * c3 + c1 * c2 * s3
+        q_j = c1 * s2 * c3 + s1 * s2 * s3
+        q_m = eps * (s1 * s2 * c3 - c1 * s2 * s3)
+        w = c1 * c2 * c3 - s1 * c2 * s3
+    else:
+        q_i = s1 * c2 * c3 + eps * c1 * s2 * s3
+        q_j = c1 * s2 * c3 - eps * s1 * c2 * s3
+        q_m = eps * s1 * s2 * c3 + c1 * c2 * s3
+        w = c1 * c2 * c3 - eps * s1 * s2 * s3
+    q = [None, None, None, w]
+    q[i], q[j], q[m] = q_i, q_j, q_m
+    return q
 
 
 def euler_to_quat(angles, axes='sxyz'):
@@ -1201,31 +1297,21 @@ def euler_to_quat(angles, axes='sxyz'):
     """
     i, j, k, m, eps, proper, extrinsic, _ = _intrinsic_setup(axes)
     order = (2, 1, 0) if extrinsic else (0, 1, 2)
-    single = _single_floats(angles, 3)
+    single = _single_floats(angles, 3, allow_zero=True)
     if single is not None:
-        halves = [0.5 * single[n] for n in order]
-        c1, c2, c3 = (math.cos(h) for h in halves)
-        s1, s2, s3 = (math.sin(h) for h in halves)
-        parts = _euler_quat_parts(c1, s1, c2, s2, c3, s3, eps, proper)
-        q = [0.0, 0.0, 0.0, parts[3]]
-        q[i], q[j], q[m] = parts[0], parts[1], parts[2]
-        return np.array(_canonical_unit_floats(q))
+        q = _euler_quat_components(_FLOAT_OPS, *(single[n] for n in order), i, j, m, eps, proper)
+        return np.array(_canonical_floats(q))
     a = _as_array(angles, 'angles', (3,))
     _check_finite(a, 'angles')
-    half = 0.5 * a
-    cos_half, sin_half = np.cos(half), np.sin(half)
-    c1, c2, c3 = (cos_half[..., n] for n in order)
-    s1, s2, s3 = (sin_half[..., n] for n in order)
-    parts = _euler_quat_parts(c1, s1, c2, s2, c3, s3, eps, proper)
-    q = np.empty(a.shape[:-1] + (4,))
-    q[..., i], q[..., j], q[..., m], q[..., 3] = parts
-    return _canonicalize_unit(q)
+    columns = _array_columns(a)
+    q = _euler_quat_components(_ARRAY_OPS, *(columns[n] for n in order), i, j, m, eps, proper)
+    return _canonicalize_unit(_stack_last(q, a.shape[:-1]))
 
 
-def _wrap_angle(angle):
+def _wrap_angle(ops, angle):
     """Map angles in (-2 pi, 2 pi] to (-pi, pi]."""
-    angle = np.where(angle > np.pi, angle - 2.0 * np.pi, angle)
-    return np.where(angle <= -np.pi, angle + 2.0 * np.pi, angle)
+    angle = ops.where(angle > math.pi, angle - 2.0 * math.pi, angle)
+    return ops.where(angle <= -math.pi, angle + 2.0 * math.pi, angle)
 
 
 def quat_to_euler(q, axes='sxyz', return_gimbal_lock=False):
@@ -1281,99 +1367,63 @@ def quat_to_euler(q, axes='sxyz', return_gimbal_lock=False):
 
     """
     i, j, k, m, eps, proper, extrinsic, negative_middle = _intrinsic_setup(axes)
+    setup = (eps, proper, extrinsic, negative_middle)
     single = None if return_gimbal_lock else _single_floats(q, 4)
     if single is not None:
-        unit = _unit_floats(single)
-        if unit is not None:
-            return np.array(_euler_from_unit_floats(
-                unit, i, j, m, eps, proper, extrinsic, negative_middle))
+        unit = _float_split_norm(single)[0]
+        first, middle, third, _ = _euler_from_components(
+            _FLOAT_OPS, unit[3], unit[i], unit[j], unit[m], *setup)
+        return np.array([first, middle, third])
     q = _unit_quat(q, 'q', canonical=False)
-    setup = (i, j, m, eps, proper, extrinsic, negative_middle)
-    result = _blockwise(lambda block: _euler_block(block, *setup), q, (4,))
+    result = _blockwise(lambda block: _stack_last(_euler_from_components(
+        _ARRAY_OPS, block[:, 3], block[:, i], block[:, j], block[:, m], *setup), (len(block),)),
+        q, (4,))
     angles = result[..., :3]
     return (angles, result[..., 3] > 0.0) if return_gimbal_lock else angles
 
 
-def _euler_block(q, i, j, m, eps, proper, extrinsic, negative_middle):
-    """Euler angles and gimbal lock flag (n, 4) of unit quaternions (n, 4)."""
-    a, b, c, d = q[:, 3], q[:, i], q[:, j], eps * q[:, m]
+def _euler_from_components(ops, w, q_i, q_j, q_m, eps, proper, extrinsic, negative_middle):
+    """
+    Euler angles (in the order of the axes) and gimbal lock flag.
+
+    Of unit quaternions given by the components ``w, q_i, q_j, q_m``, with
+    the intrinsic axes and signs of :func:`_intrinsic_setup` (method of
+    :func:`quat_to_euler`).
+    """
+    a, b, c, d = w, q_i, q_j, eps * q_m
     if not proper:
         a, b, c, d = a - c, b - d, a + c, b + d
-    alpha = np.arctan2(b, a)
-    beta = np.arctan2(d, c)
-    middle = 2.0 * np.arctan2(np.hypot(c, d), np.hypot(a, b))
-    sign3 = 1.0 if proper else -eps
-    first = alpha + beta
-    third = sign3 * (alpha - beta)
-    lock_zero = middle <= _GIMBAL_LOCK_EPS
-    lock_pi = middle >= np.pi - _GIMBAL_LOCK_EPS
-    lock = lock_zero | lock_pi
-    if lock.any():
-        # Only alpha (middle ~ 0) or beta (middle ~ pi) is defined: set the
-        # last returned angle to zero and solve for the other one.
-        if extrinsic:
-            third = np.where(lock_zero, 2.0 * sign3 * alpha,
-                             np.where(lock_pi, -2.0 * sign3 * beta, third))
-            first = np.where(lock, 0.0, first)
-        else:
-            first = np.where(lock_zero, 2.0 * alpha, np.where(lock_pi, 2.0 * beta, first))
-            third = np.where(lock, 0.0, third)
-    if not proper:
-        middle -= 0.5 * np.pi
-    first, third = _wrap_angle(first), _wrap_angle(third)
-    if negative_middle:
-        # The other solution (first + pi, -middle, third + pi); not at gimbal
-        # lock, where the third angle stays 0.
-        first = np.where(lock, first, _wrap_angle(first + np.pi))
-        third = np.where(lock, third, _wrap_angle(third + np.pi))
-        middle = np.where(lock, middle, -middle)
-    out = np.empty((len(q), 4))
-    out[:, 0] = third if extrinsic else first
-    out[:, 1] = middle
-    out[:, 2] = first if extrinsic else third
-    out[:, 3] = lock
-    return out
-
-
-def _wrap_angle_float(angle):
-    if angle > math.pi:
-        return angle - 2.0 * math.pi
-    if angle <= -math.pi:
-        return angle + 2.0 * math.pi
-    return angle
-
-
-def _euler_from_unit_floats(q, i, j, m, eps, proper, extrinsic, negative_middle):
-    """Single-quaternion version of :func:`quat_to_euler` (same formulas)."""
-    a, b, c, d = q[3], q[i], q[j], eps * q[m]
-    if not proper:
-        a, b, c, d = a - c, b - d, a + c, b + d
-    alpha = math.atan2(b, a)
-    beta = math.atan2(d, c)
-    middle = 2.0 * math.atan2(math.hypot(c, d), math.hypot(a, b))
+    alpha = ops.atan2(b, a)
+    beta = ops.atan2(d, c)
+    middle = 2.0 * ops.atan2(ops.hypot(c, d), ops.hypot(a, b))
     sign3 = 1.0 if proper else -eps
     first = alpha + beta
     third = sign3 * (alpha - beta)
     lock_zero = middle <= _GIMBAL_LOCK_EPS
     lock_pi = middle >= math.pi - _GIMBAL_LOCK_EPS
-    lock = lock_zero or lock_pi
-    if lock:
+    lock = lock_zero | lock_pi
+    if ops.any(lock):
+        # Only alpha (middle ~ 0) or beta (middle ~ pi) is defined: set the
+        # last returned angle to zero and solve for the other one.
         if extrinsic:
-            third = 2.0 * sign3 * alpha if lock_zero else -2.0 * sign3 * beta
-            first = 0.0
+            third = ops.where(lock_zero, 2.0 * sign3 * alpha,
+                              ops.where(lock_pi, -2.0 * sign3 * beta, third))
+            first = ops.where(lock, 0.0, first)
         else:
-            first = 2.0 * alpha if lock_zero else 2.0 * beta
-            third = 0.0
+            first = ops.where(lock_zero, 2.0 * alpha, ops.where(lock_pi, 2.0 * beta, first))
+            third = ops.where(lock, 0.0, third)
     if not proper:
-        middle -= 0.5 * math.pi
-    first, third = _wrap_angle_float(first), _wrap_angle_float(third)
-    if negative_middle and not lock:
-        first = _wrap_angle_float(first + math.pi)
-        third = _wrap_angle_float(third + math.pi)
-        middle = -middle
+        middle = middle - 0.5 * math.pi
+    first, third = _wrap_angle(ops, first), _wrap_angle(ops, third)
+    if negative_middle:
+        # The other solution (first + pi, -middle, third + pi); not at gimbal
+        # lock, where the third angle stays 0.
+        first = ops.where(lock, first, _wrap_angle(ops, first + math.pi))
+        third = ops.where(lock, third, _wrap_angle(ops, third + math.pi))
+        middle = ops.where(lock, middle, -middle)
     if extrinsic:
         first, third = third, first
-    return [first, middle, third]
+    return first, middle, third, lock
 
 
 # --------------------------------------------------------------------------
@@ -1408,22 +1458,25 @@ def distance(q1, q2):
     p_single = _single_floats(q1, 4)
     q_single = _single_floats(q2, 4)
     if p_single is not None and q_single is not None:
-        p = _unit_floats(p_single)
-        q = _unit_floats(q_single)
-        if p is not None and q is not None:
-            if p[0] * q[0] + p[1] * q[1] + p[2] * q[2] + p[3] * q[3] < 0.0:
-                q = [-v for v in q]
-            difference = math.hypot(*[a - b for a, b in zip(p, q)])
-            total = math.hypot(*[a + b for a, b in zip(p, q)])
-            return np.float64(4.0 * math.atan2(difference, total))
-    p = _unit_quat(q1, 'q1', canonical=False)
-    q = _unit_quat(q2, 'q2', canonical=False)
-    sign = np.where(np.einsum('...i,...i->...', p, q) < 0.0, -1.0, 1.0)[..., None]
-    q = q * sign
-    difference = p - q
-    total = np.add(p, q, out=q)
-    return 4.0 * np.arctan2(np.sqrt(np.einsum('...i,...i->...', difference, difference)),
-                            np.sqrt(np.einsum('...i,...i->...', total, total)))
+        return np.float64(_geodesic_distance(
+            _FLOAT_OPS, _float_split_norm(p_single)[0], _float_split_norm(q_single)[0]))
+    return _geodesic_distance(_ARRAY_OPS, _unit_quat(q1, 'q1', canonical=False),
+                              _unit_quat(q2, 'q2', canonical=False))
+
+
+def _geodesic_distance(ops, p, q):
+    """
+    Return ``4 atan2(|p - q|, |p + q|)`` of unit quaternions, ``q`` flipped to ``p . q >= 0``.
+
+    Flipping ``q`` swaps the two norms, and ``p . q >= 0`` exactly when
+    ``|p - q| <= |p + q|``, so this is ``4 atan2(smaller, larger)``.
+    """
+    difference = ops.subtract(p, q)
+    total = ops.add(p, q)
+    difference_norm = ops.sqrt(ops.sum_squares(difference))
+    total_norm = ops.sqrt(ops.sum_squares(total))
+    return 4.0 * ops.atan2(ops.minimum(difference_norm, total_norm),
+                           ops.maximum(difference_norm, total_norm))
 
 
 def matrix_distance(R1, R2, tolerance=1e-3, project=False):

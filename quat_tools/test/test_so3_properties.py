@@ -154,15 +154,18 @@ def test_wrong_shape_raises(last, lead):
 @SETTINGS
 @given(hnp.arrays(np.float64, (3, 3), elements=st.floats(-10, 10)), st.booleans())
 def test_matrices(matrix, project):
-    det = np.linalg.det(matrix)
-    error = np.abs(matrix.T @ matrix - np.eye(3)).max()
+    # The test's own oracle may warn on subnormal entries; so3 itself must not.
+    with np.errstate(all='ignore'):
+        det = np.linalg.det(matrix)
+        error = np.abs(matrix.T @ matrix - np.eye(3)).max()
+        u, _, vt = np.linalg.svd(matrix)
     valid = det > 1e-6 and (project or error <= 1e-3 * (1 - 1e-9))
     invalid = det <= -1e-12 or (not project and error > 1e-3 * (1 + 1e-9))
     if valid:
         q = so3.matrix_to_quat(matrix, project=project)
         assert_canonical_unit(q)
-        np.testing.assert_allclose(so3.quat_to_matrix(q), so3.nearest_rotation(matrix),
-                                   atol=1e-9)
+        nearest = u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt  # SVD projection
+        np.testing.assert_allclose(so3.quat_to_matrix(q), nearest, atol=1e-9)
     elif invalid:
         with pytest.raises(ValueError, match='rotation matrix'):
             so3.matrix_to_quat(matrix, project=project)
