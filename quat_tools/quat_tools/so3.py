@@ -290,10 +290,11 @@ _FLOAT_OPS = types.SimpleNamespace(
 
 _ARRAY_OPS = types.SimpleNamespace(
     atan2=np.arctan2, hypot=np.hypot, sqrt=np.sqrt, sin=np.sin, cos=np.cos,
-    abs=np.abs, max_of=_array_max_of, minimum=np.minimum, maximum=np.maximum, where=np.where, any=_array_any, all=_array_all,
+    abs=np.abs, max_of=_array_max_of, minimum=np.minimum, maximum=np.maximum, where=np.where,
+    any=_array_any, all=_array_all,
     sum_squares=_array_sum_squares, scale=_array_scale, add=np.add, subtract=np.subtract,
-    columns=_array_columns, component=_array_component, select_rows=_array_select_rows, split_norm=None,
-    gram=_array_gram)
+    columns=_array_columns, component=_array_component, select_rows=_array_select_rows,
+    split_norm=None, gram=_array_gram)
 
 
 def _direct_unit(ops, a, sign=1.0):
