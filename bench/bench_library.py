@@ -1,0 +1,178 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Part 1 and 4: quat_tools.so3 vs scipy.spatial.transform.Rotation, same inputs, same outputs.
+
+For every operation and every N both sides get the same data (in the natural input form of
+each: quaternions, matrices, axis + angle vs rotation vector, Euler angles) and return numpy
+arrays. Timings are interleaved; the figure is time per element vs N (``scaling.png``).
+"""
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from common import ratio, side_by_side
+from quat_tools import so3
+
+FULL_SIZES = (1, 10, 100, 1_000, 10_000, 100_000, 1_000_000)
+QUICK_SIZES = (1, 100, 1_000, 100_000)
+TABLE_SIZES = (1, 1_000, 1_000_000)
+
+
+def _inputs(n, seed=1):
+    """Return valid random inputs for ``n`` rotations (n == 1: single, unbatched)."""
+    rng = np.random.default_rng(seed + n)
+    shape = () if n == 1 else (n,)
+    p = Rotation.random(n, rng=rng).as_quat().reshape(shape + (4,))
+    q = Rotation.random(n, rng=rng).as_quat().reshape(shape + (4,))
+    matrix = Rotation.from_quat(p).as_matrix()
+    axis = rng.standard_normal(shape + (3,))
+    axis /= np.linalg.norm(axis, axis=-1, keepdims=True)
+    angle = rng.uniform(-np.pi, np.pi, shape)
+    if n == 1:
+        angle = float(angle)  # what a service request holds
+    rotvec = axis * np.asarray(angle)[..., None]
+    euler = rng.uniform(-1.5, 1.5, shape + (3,))
+    return {'p': p, 'q': q, 'matrix': matrix, 'axis': axis, 'angle': angle,
+            'rotvec': rotvec, 'euler': euler, 'rng': np.random.default_rng(seed), 'n': n}
+
+
+def operations(d):
+    """Return {operation: (ours, scipy)} as zero-argument callables on the inputs ``d``."""
+    p, q, m, n, rng = d['p'], d['q'], d['matrix'], d['n'], d['rng']
+    axis, angle, rotvec, euler = d['axis'], d['angle'], d['rotvec'], d['euler']
+    return {
+        'quat_to_matrix': (lambda: so3.quat_to_matrix(p),
+                           lambda: Rotation.from_quat(p).as_matrix()),
+        'matrix_to_quat': (lambda: so3.matrix_to_quat(m),
+                           lambda: Rotation.from_matrix(m).as_quat()),
+        'quat_to_axis_angle': (lambda: so3.quat_to_axis_angle(p),
+                               lambda: Rotation.from_quat(p).as_rotvec()),
+        'axis_angle_to_quat': (lambda: so3.axis_angle_to_quat(axis, angle),
+                               lambda: Rotation.from_rotvec(rotvec).as_quat()),
+        'multiply': (lambda: so3.multiply(p, q),
+                     lambda: (Rotation.from_quat(p) * Rotation.from_quat(q)).as_quat()),
+        'distance': (lambda: so3.distance(p, q),
+                     lambda: (Rotation.from_quat(p).inv() * Rotation.from_quat(q)).magnitude()),
+        'quat_to_euler': (lambda: so3.quat_to_euler(p, 'sxyz'),
+                          lambda: Rotation.from_quat(p).as_euler('xyz')),
+        'euler_to_quat': (lambda: so3.euler_to_quat(euler, 'sxyz'),
+                          lambda: Rotation.from_euler('xyz', euler).as_quat()),
+        'sample_uniform': (lambda: so3.sample_uniform(n, rng),
+                           lambda: Rotation.random(n, rng=rng).as_quat()),
+        # Not in the issue's list; same comparison with the output form of as_rotvec.
+        'quat_to_rotvec': (lambda: so3.quat_to_rotvec(p),
+                           lambda: Rotation.from_quat(p).as_rotvec()),
+    }
+
+
+SCIPY_NAMES = {
+    'quat_to_matrix': 'from_quat().as_matrix()',
+    'matrix_to_quat': 'from_matrix().as_quat()',
+    'quat_to_axis_angle': 'from_quat().as_rotvec()',
+    'axis_angle_to_quat': 'from_rotvec().as_quat()',
+    'multiply': '(r1 * r2).as_quat()',
+    'distance': '(r1.inv() * r2).magnitude()',
+    'quat_to_euler': "from_quat().as_euler('xyz')",
+    'euler_to_quat': "from_euler('xyz').as_quat()",
+    'sample_uniform': 'Rotation.random(n).as_quat()',
+    'quat_to_rotvec': 'from_quat().as_rotvec()',
+}
+
+
+def _same_rotations(a, b):
+    """Return True when quaternion arrays a and b are the same rotations (q ~ -q)."""
+    dots = np.abs(np.sum(np.asarray(a) * np.asarray(b), axis=-1))
+    return bool(np.all(dots > 1.0 - 1e-9))
+
+
+def check_agreement():
+    """Check that both sides compute the same thing; return a list of problems (empty: ok)."""
+    problems = []
+    for n in (1, 1_000):
+        d = _inputs(n, seed=7)
+        ops = operations(d)
+        ours, theirs = {}, {}
+        for name, (mine, scipy_fn) in ops.items():
+            if name != 'sample_uniform':
+                ours[name], theirs[name] = mine(), scipy_fn()
+
+        def close(name, a, b, tol=1e-9):
+            if not np.allclose(a, b, atol=tol):
+                problems.append(f'{name} (N={n}) differs from scipy')
+
+        close('quat_to_matrix', ours['quat_to_matrix'], theirs['quat_to_matrix'])
+        if not _same_rotations(ours['matrix_to_quat'], theirs['matrix_to_quat']):
+            problems.append(f'matrix_to_quat (N={n}) differs from scipy')
+        axis, angle = ours['quat_to_axis_angle']
+        close('quat_to_axis_angle', axis * np.asarray(angle)[..., None],
+              theirs['quat_to_axis_angle'])
+        close('quat_to_rotvec', ours['quat_to_rotvec'], theirs['quat_to_rotvec'])
+        for name in ('axis_angle_to_quat', 'multiply', 'euler_to_quat'):
+            if not _same_rotations(ours[name], theirs[name]):
+                problems.append(f'{name} (N={n}) differs from scipy')
+        close('distance', ours['distance'], theirs['distance'], 1e-7)
+        close('quat_to_euler', ours['quat_to_euler'], theirs['quat_to_euler'])
+    return problems
+
+
+def run(quick=False, log=print):
+    """Time every operation at every N; return the results (dict)."""
+    sizes = QUICK_SIZES if quick else FULL_SIZES
+    results = {}  # (op, n) -> {'ours': Timing, 'scipy': Timing, ...}
+    for n in sizes:
+        d = _inputs(n)
+        repeats = 5 if n >= 100_000 else 7
+        if quick:
+            repeats = 3
+        for name, (mine, scipy_fn) in operations(d).items():
+            timings = side_by_side({'ours': mine, 'scipy': scipy_fn}, repeats,
+                                   target=0.01 if quick else 0.02)
+            best, paired = ratio(timings['ours'], timings['scipy'])
+            results[(name, n)] = {'ours': timings['ours'], 'scipy': timings['scipy'],
+                                  'ratio': best, 'paired_ratio': paired}
+        log(f'  library N={n}: done')
+    large = max(s for s in sizes)
+    return {'sizes': sizes, 'table_sizes': tuple(s for s in TABLE_SIZES if s <= large)
+            if not quick else (1, 1_000, large), 'results': results,
+            'agreement': check_agreement(), 'scipy_names': SCIPY_NAMES}
+
+
+def plot(data, path):
+    """Write the scaling figure: time per element vs N, ours solid and scipy dashed."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    sizes = data['sizes']
+    names = [name for name in SCIPY_NAMES if name != 'quat_to_rotvec']
+    fig, axes = plt.subplots(3, 3, figsize=(9.0, 7.0), sharex=True)
+    for ax, name in zip(axes.flat, names):
+        for side, style in (('ours', '-o'), ('scipy', '--s')):
+            per_element = [data['results'][(name, n)][side].best / n for n in sizes]
+            ax.loglog(sizes, per_element, style, markersize=3,
+                      label='quat_tools.so3' if side == 'ours' else 'scipy Rotation')
+        ax.set_title(name, fontsize=9)
+        ax.tick_params(labelsize=7)
+        ax.grid(True, which='major', alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel('N', fontsize=8)
+    for ax in axes[:, 0]:
+        ax.set_ylabel('s per element', fontsize=8)
+    axes.flat[0].legend(fontsize=7)
+    fig.suptitle('Time per element vs N (best of k, same run); lower is better', fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)

@@ -1,0 +1,78 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The rclpy floor: a node serving ``std_srvs/SetBool`` and doing nothing else.
+
+Started by the benchmarks as a child process, exactly like the quat_tools node (same domain,
+a ``SingleThreadedExecutor`` as ``rclpy.spin`` uses), so that the difference between the two
+round trips is what quat_tools itself costs. The service is ``/<name>/set_bool``.
+
+Options (to find where a difference comes from): ``--name NAME`` (default bench_floor),
+``--extra-services N`` adds N idle SetBool services (the quat_tools node has 14 services, and
+rclpy's executor rebuilds its wait set from every entity on every wake-up).
+"""
+
+import argparse
+import sys
+
+import rclpy
+import rclpy.executors
+from rclpy.executors import ExternalShutdownException
+import rclpy.utilities
+from rclpy.node import Node
+from std_srvs.srv import SetBool
+
+NODE_NAME = 'bench_floor'
+SERVICE = f'/{NODE_NAME}/set_bool'
+
+
+class FloorNode(Node):
+    """Answer SetBool with ``success = data``."""
+
+    def __init__(self, name=NODE_NAME, extra_services=0):
+        super().__init__(name)
+        self.create_service(SetBool, '~/set_bool', self._set_bool)
+        for i in range(extra_services):
+            self.create_service(SetBool, f'~/idle_{i}', self._set_bool)
+
+    @staticmethod
+    def _set_bool(request, response):
+        response.success = request.data
+        return response
+
+
+def main(argv=None):
+    """Serve until SIGINT or shutdown."""
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser.add_argument('--name', default=NODE_NAME)
+    parser.add_argument('--extra-services', type=int, default=0)
+    args = parser.parse_args(rclpy.utilities.remove_ros_args(argv or sys.argv)[1:])
+    rclpy.init()
+    node = None
+    try:
+        node = FloorNode(args.name, args.extra_services)
+        executor = rclpy.executors.SingleThreadedExecutor()
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,422 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Run every benchmark and write bench/RESULTS.md and bench/scaling.png.
+
+Usage (from the repository root, workspace built and sourced; ``make bench`` does this)::
+
+    python bench/run_all.py            # everything, a few minutes
+    python bench/run_all.py --quick    # smoke run: fewer repeats, N up to 1e5
+    python bench/run_all.py --parts library,poses   # a subset: library, poses, ros
+
+Every ROS process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and this run's
+ROS_DOMAIN_ID (required in the environment).
+"""
+
+import argparse
+import os
+from pathlib import Path
+import statistics
+import sys
+import time
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import common  # noqa: E402 - after the path set-up
+from common import fmt_time, percentile, ratio  # noqa: E402
+
+PARTS = ('poses', 'library', 'ros')
+
+
+def _log(text):
+    print(text, flush=True)
+
+
+def _mb(value):
+    return f'{value / 2**20:.0f} MB'
+
+
+def _verdict(value, limit):
+    return 'yes' if value <= limit else '**no**'
+
+
+def library_section(data, quick):
+    """Markdown of part 1 (and the summary lines of part 4)."""
+    results, names = data['results'], data['scipy_names']
+    large = data['table_sizes'][-1]
+    lines = ['## 1. Library vs scipy.spatial.transform.Rotation', '',
+             'Same inputs, both return numpy arrays. Ratio = ours / scipy (< 1: ours faster), '
+             'best of k interleaved samples; in brackets the median of the per-round ratios. '
+             'Target: <= 1.0 at N = 1 and at N = 1e6.', '']
+    header = '| operation | scipy counterpart | ' + ' | '.join(
+        f'N = {n:,} ours | N = {n:,} ratio' for n in data['table_sizes']) + ' | target met |'
+    lines += [header, '|' + '---|' * (3 + 2 * len(data['table_sizes'])) + '']
+    misses = []
+    for name, scipy_name in names.items():
+        cells, met = [], True
+        for n in data['table_sizes']:
+            r = results[(name, n)]
+            cells += [fmt_time(r['ours'].best), f"{r['ratio']:.2f} ({r['paired_ratio']:.2f})"]
+            if n in (1, large) and r['ratio'] > 1.0:
+                met = False
+                misses.append((name, n, r['ratio']))
+        extra = ' (extra row)' if name == 'quat_to_rotvec' else ''
+        lines.append(f'| `{name}`{extra} | `{scipy_name}` | ' + ' | '.join(cells)
+                     + f" | {'yes' if met else '**no**'} |")
+    floors = data.get('numpy_floors', {})
+    if floors:
+        lines += ['', 'numpy-only lower bounds (less work than any correct implementation, '
+                  'same N, same run), as a ratio to scipy:', '',
+                  '| bound | what it computes | N | bound / scipy | ours / scipy |',
+                  '|---|---|---|---|---|']
+        for key, row in floors.items():
+            lines.append(f"| {key} | {row['what']} | {row['n']:,} | {row['floor_ratio']:.2f} "
+                         f"| {row['ours_ratio']:.2f} |")
+    if data['agreement']:
+        lines += ['', '**Disagreements with scipy:** ' + '; '.join(data['agreement'])]
+    else:
+        lines += ['', 'All operations agree with scipy (checked at N = 1 and 1 000).']
+    return lines, misses
+
+
+def poses_section(data):
+    """Markdown of the node-side PoseArray part."""
+    lines = ['## 3a. Node side: (n, 4) array -> PoseArray (in process)', '',
+             'Floors are ways to construct n `geometry_msgs/Pose` from a ready array; the '
+             'cheapest is the floor. Times are best of k, interleaved.', '']
+    sizes = data['sizes']
+    lines += ['| way | ' + ' | '.join(f'n = {n:,}' for n in sizes) + ' |',
+              '|---|' + '---|' * len(sizes)]
+    summary = {}
+    for n in sizes:
+        floor_name, ours, floor = data['pair'][n]
+        summary[n] = (floor_name, ratio(ours, floor))
+    keys = list(data['rows'][sizes[0]])
+    for key in keys:
+        cells = []
+        for n in sizes:
+            row = data['rows'][n]
+            if key not in row:
+                cells.append('-')
+                continue
+            floor = row[summary[n][0]].best
+            cells.append(f'{fmt_time(row[key].best)} ({row[key].best / floor:.2f}x)')
+        label = f'**{key}**' if key == 'quats_to_pose_array' else key
+        lines.append(f'| {label} | ' + ' | '.join(cells) + ' |')
+    lines += ['', '(x) = ratio to the cheapest floor of that n in this table. Target: '
+              'quats_to_pose_array <= 1.2x the floor, measured again as a pair (the two '
+              'alternating, 15 rounds; best-of-k ratio and median of the paired ratios):', '']
+    for n in sizes:
+        name, (best, paired) = summary[n]
+        lines.append(f'- n = {n:,}: floor = "{name}", quats_to_pose_array / floor = '
+                     f'**{best:.2f}** (paired median {paired:.2f}; {_verdict(best, 1.2)})')
+    problems = data['problems']
+    lines += ['', 'Correctness of quats_to_pose_array (field by field vs the array, origin, '
+              'header, `==`, serialization round trip): '
+              + ('ok' if not problems else '**' + '; '.join(problems) + '**'), '']
+    return lines, summary
+
+
+def ros_section(data, poses):
+    """Markdown of parts 2 and 3 (DDS)."""
+    from bench_ros import FLOOR, FLOOR14, OTHERS, TARGETED
+    lat = data['latency']
+    floor_p50 = statistics.median(lat[FLOOR])
+    lines = ['## 2. Service round trip vs the rclpy floor', '',
+             f'One warm client per service, `call_async` + `spin_once` on one persistent '
+             f'executor; {len(lat[FLOOR])} calls per service in interleaved rounds of 20. '
+             f'The floor is a trivial `std_srvs/SetBool` server in its own process; '
+             f'"{FLOOR14}" is the same with 13 idle services more (quat_tools has 14), to '
+             'show what the entity count alone costs. Target: p50 <= 1.2x the floor for '
+             'every conversion/compose/distance service.', '',
+             'The "handler" column is the node-side callback alone, timed in process without '
+             'DDS (best of 3 x 500 calls), next to the p50 excess over the floor.', '',
+             '| service | p50 | p99 | p50 / floor | target met | p50 - floor p50 | handler |',
+             '|---|---|---|---|---|---|---|']
+    misses = []
+    handler = data.get('handler', {})
+    for key in [FLOOR, FLOOR14] + list(TARGETED) + list(OTHERS):
+        values = lat[key]
+        p50 = statistics.median(values)
+        r = p50 / floor_p50
+        verdict = _verdict(r, 1.2) if key in TARGETED else '(no target)'
+        if key in TARGETED and r > 1.2:
+            misses.append((key, r))
+        excess = p50 - floor_p50
+        excess_text = ('-' if key == FLOOR else
+                       ('-' if excess < 0 else '') + fmt_time(abs(excess)))
+        cost = fmt_time(handler[key]) if key in handler else '-'
+        lines.append(f'| {key} | {fmt_time(p50)} | {fmt_time(percentile(values, 99))} | '
+                     f'{r:.2f} | {verdict} | {excess_text} | {cost} |')
+    if data['failures']:
+        lines += ['', '**Failed calls:** ' + str(data['failures'])]
+    tp = data['throughput']
+    floor_tp = max(tp[FLOOR])
+    lines += ['', f"Throughput, 4 client processes (own rclpy context each) against one node "
+              f"for {data['throughput_duration']:g} s, best of 2 interleaved rounds:", '',
+              '| server | calls/s | ratio to floor |', '|---|---|---|']
+    for key, values in tp.items():
+        lines.append(f'| {key} | {max(values):.0f} | {max(values) / floor_tp:.2f} |')
+    lines += ['', '## 3b. SampleOrientations end to end', '',
+              '| count | round trip median | best | runs | node RSS before | node peak RSS '
+              '(VmHWM) | target |', '|---|---|---|---|---|---|---|']
+    sampling = data['sampling']
+    for count, row in sampling.items():
+        times = row['times']
+        target = ''
+        if count == 100_000:
+            ok = statistics.median(times) < 2.0 and row['rss_hwm'] < 150 * 2**20
+            target = f"< 2 s and < 150 MB: {'yes' if ok else '**no**'}"
+        lines.append(f'| {count:,} | {fmt_time(statistics.median(times))} | '
+                     f'{fmt_time(min(times))} | {len(times)} | {_mb(row["rss_before"])} | '
+                     f'{_mb(row["rss_hwm"])} | {target} |')
+    if poses and 100_000 in sampling:
+        row = poses['rows'][100_000]
+        parts = {'build PoseArray (node)': row['quats_to_pose_array'].best,
+                 'serialize (node, rclpy)': row['serialize_message'].best,
+                 'deserialize (client, rclpy)': row['deserialize_message'].best}
+        total = statistics.median(sampling[100_000]['times'])
+        lines += ['', 'Where the 100 000 round trip goes (in-process best-of-k of each step, '
+                  f'same run; message {poses["bytes"][100_000] / 1e6:.1f} MB):', '',
+                  '| step | time | share of the median round trip |', '|---|---|---|']
+        for key, value in parts.items():
+            lines.append(f'| {key} | {fmt_time(value)} | {value / total:.0%} |')
+        rest = total - sum(parts.values())
+        lines.append(f'| the rest (sampling, transport, executors) | {fmt_time(max(rest, 0))} | '
+                     f'{max(rest, 0) / total:.0%} |')
+    times, sizes = data['late_subscriber']
+    if times:
+        lines += ['', f'Late subscriber (transient local, depth 1): time from '
+                  f'`create_subscription` to the latched start-up set ({sizes[0]} poses): '
+                  f'median {fmt_time(statistics.median(times))}, max {fmt_time(max(times))} '
+                  f'over {len(times)} subscriptions.']
+    else:
+        lines += ['', '**Late subscriber: no latched message received.**']
+    return lines, misses
+
+
+def numpy_floors(quick):
+    """Ratios to scipy of numpy-only lower bounds for the ops that miss (same run)."""
+    import numpy as np
+    from scipy.spatial.transform import Rotation
+
+    from common import side_by_side
+    from quat_tools import so3
+
+    n = 100_000 if quick else 1_000_000
+    rng = np.random.default_rng(2)
+    q = Rotation.random(n, rng=rng).as_quat()
+    axis = rng.standard_normal((n, 3))
+    axis /= np.linalg.norm(axis, axis=1)[:, None]
+    angle = rng.uniform(-3.0, 3.0, n)
+    rotvec = axis * angle[:, None]
+
+    def nine_products():
+        out = np.empty((n, 9))
+        for i in range(9):
+            np.multiply(q[:, i % 4], q[:, (i + 1) % 4], out=out[:, i])
+        return out.reshape(n, 3, 3)
+
+    def sin_cos_scale():
+        out = np.empty((n, 4))
+        half = 0.5 * angle
+        np.cos(half, out=out[:, 3])
+        np.multiply(axis, np.sin(half)[:, None], out=out[:, :3])
+        return out
+
+    t = side_by_side({
+        'q2m bound': nine_products, 'q2m ours': lambda: so3.quat_to_matrix(q),
+        'q2m scipy': lambda: Rotation.from_quat(q).as_matrix(),
+        'aa bound': sin_cos_scale, 'aa ours': lambda: so3.axis_angle_to_quat(axis, angle),
+        'aa scipy': lambda: Rotation.from_rotvec(rotvec).as_quat()}, 3 if quick else 5)
+    return {
+        'quat_to_matrix bound': {
+            'what': '9 strided products q_i q_j into an (n, 9) array, no normalization', 'n': n,
+            'floor_ratio': t['q2m bound'].best / t['q2m scipy'].best,
+            'ours_ratio': t['q2m ours'].best / t['q2m scipy'].best},
+        'axis_angle_to_quat bound': {
+            'what': 'sin, cos and one product of unit axes, no checks, no canonical sign',
+            'n': n, 'floor_ratio': t['aa bound'].best / t['aa scipy'].best,
+            'ours_ratio': t['aa ours'].best / t['aa scipy'].best},
+    }
+
+
+def main():
+    """Parse the options, run the parts, write the results."""
+    parser = argparse.ArgumentParser(description='quat_tools benchmarks')
+    parser.add_argument('--quick', action='store_true', help='smoke run (about 2 minutes)')
+    parser.add_argument('--parts', default=','.join(PARTS),
+                        help=f'comma-separated subset of {",".join(PARTS)}')
+    parser.add_argument('--output', default=str(common.BENCH_DIR / 'RESULTS.md'))
+    parser.add_argument('--plot', default=str(common.BENCH_DIR / 'scaling.png'))
+    args = parser.parse_args()
+    parts = [p for p in args.parts.split(',') if p]
+    unknown = set(parts) - set(PARTS)
+    if unknown:
+        parser.error(f'unknown parts {sorted(unknown)}')
+    if 'ROS_DOMAIN_ID' not in os.environ:
+        parser.error('set ROS_DOMAIN_ID (make bench does)')
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+
+    started = time.monotonic()
+    info = common.machine()
+    _log(f"quat_tools benchmarks on {info['cpu']} ({info['cores']} cores), "
+         f"ROS_DOMAIN_ID={info['domain']}{' (quick)' if args.quick else ''}")
+    sections, misses = [], []
+    poses = library = ros = None
+    if 'poses' in parts:
+        _log('part 3a: PoseArray construction (in process)')
+        import bench_poses
+        poses = bench_poses.run(args.quick, _log)
+    if 'library' in parts:
+        _log('part 1: library vs scipy')
+        import bench_library
+        library = bench_library.run(args.quick, _log)
+        library['numpy_floors'] = numpy_floors(args.quick)
+        bench_library.plot(library, args.plot)
+        _log(f'  wrote {args.plot}')
+    if 'ros' in parts:
+        _log('parts 2 and 3b: services over DDS')
+        import bench_ros
+        ros = bench_ros.run(args.quick, _log)
+
+    if library:
+        lines, lib_misses = library_section(library, args.quick)
+        sections.append(lines)
+        misses += [f'library `{name}` at N = {n:,}: ours/scipy = {r:.2f}'
+                   for name, n, r in lib_misses]
+    if ros:
+        lines, ros_misses = ros_section(ros, poses)
+        sections.append(lines)
+        misses += [f'service `{name}`: p50 = {r:.2f}x the floor' for name, r in ros_misses]
+        row = ros['sampling'].get(100_000)
+        if row and statistics.median(row['times']) >= 2.0:
+            misses.append('SampleOrientations 100 000: round trip >= 2 s')
+        if row and row['rss_hwm'] >= 150 * 2**20:
+            misses.append('SampleOrientations 100 000: node peak RSS >= 150 MB')
+    if poses:
+        lines, summary = poses_section(poses)
+        sections.append(lines)
+        misses += [f'quats_to_pose_array n = {n:,}: {r[0]:.2f}x the floor'
+                   for n, (_, r) in summary.items() if r[0] > 1.2]
+    elapsed = time.monotonic() - started
+
+    head = ['# quat_tools benchmark results', '',
+            f"Generated by `python bench/run_all.py{' --quick' if args.quick else ''}` "
+            f"(`make bench`) on {info['date']} in {elapsed / 60:.1f} min"
+            f"{'; QUICK RUN: fewer repeats, N up to 1e5' if args.quick else ''}.", '',
+            '| | |', '|---|---|',
+            f"| machine | {info['cpu']}, {info['cores']} cores (shared; load average at start "
+            f"{info['load']}), Linux {info['kernel']} |",
+            f"| versions | Python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}, "
+            f"rclpy {info['rclpy']}, matplotlib {info['matplotlib']}, RMW {info['rmw']} |",
+            f"| ROS | ROS_DOMAIN_ID={info['domain']}, ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST |",
+            '', 'Every figure is a ratio of two things measured side by side in this run '
+            '(interleaved, best-of-k or median of repeated runs); absolute times are for '
+            'orientation only. The machine is shared and noisy: expect +-15 % between runs.',
+            '', '![time per element vs N](scaling.png)', '']
+    if library:
+        big = library['table_sizes'][-1]
+        ratios = {name: library['results'][(name, big)]['ratio']
+                  for name in library['scipy_names'] if name != 'quat_to_rotvec'}
+        small = {name: library['results'][(name, 1)]['ratio'] for name in ratios}
+        head += [f'Scaling: at N = 1 every op is {min(small.values()):.2f}-'
+                 f'{max(small.values()):.2f}x scipy\'s time (per-call overhead); at '
+                 f'N = {big:,} {sum(r <= 1.0 for r in ratios.values())} of {len(ratios)} ops '
+                 f'are at or below scipy ({min(ratios.values()):.2f}-'
+                 f'{max(ratios.values()):.2f}x).', '']
+    misses_lines = ['## Misses and causes', '']
+    if misses:
+        misses_lines += [f'- {m}' for m in misses]
+    else:
+        misses_lines.append('- none in this run')
+    misses_lines += ['', 'Causes (figures from this run; suggested changes in bench/README.md):',
+                     '']
+    misses_lines += [f'- {c}' for c in causes(library, ros, poses)]
+    text = '\n'.join(head + [line for s in sections for line in s + ['']] + misses_lines) + '\n'
+    Path(args.output).write_text(text)
+    _log(f'wrote {args.output} ({elapsed:.0f} s)')
+
+
+def causes(library, ros, poses):
+    """Return the explanations of the misses, with the figures measured in this run."""
+    out = []
+    if library:
+        floors = library.get('numpy_floors', {})
+        for key, row in floors.items():
+            name = key.split()[0]
+            text = (f'`{name}` at N = {row["n"]:,}: ours {row["ours_ratio"]:.2f}x scipy; a '
+                    f'numpy-only lower bound ({row["what"]}) is {row["floor_ratio"]:.2f}x scipy. '
+                    'Every numpy elementwise operation is one pass over memory (quat_to_matrix '
+                    'makes about 20 with normalization, axis_angle_to_quat about 12 with '
+                    'validation and the canonical sign); scipy makes one fused Cython loop. ')
+            if row['floor_ratio'] > 1.0:
+                text += 'So ratio <= 1.0 is not reachable with numpy only. '
+            else:
+                text += ('The gap to the bound is validation and canonical-sign passes that '
+                         'can be folded together (suggested so3 change in bench/README.md). ')
+            out.append(text)
+        big = library['table_sizes'][-1]
+        sample = library['results'].get(('sample_uniform', big))
+        if sample:
+            out.append(
+                f'`sample_uniform` at N = {big:,}: {sample["ratio"]:.2f}x (paired median '
+                f'{sample["paired_ratio"]:.2f}x): both sides draw the same 4 n normals; the rest '
+                'is one normalization pass, so the two are equal within the noise.')
+    if ros:
+        from bench_ros import FLOOR, FLOOR14, TARGETED
+        lat = ros['latency']
+        floor = statistics.median(lat[FLOOR])
+        floor14 = statistics.median(lat[FLOOR14])
+        handler = ros.get('handler', {})
+        excess = {k: statistics.median(lat[k]) - floor for k in TARGETED}
+        text = (f'Service round trips: the floor with 14 services has p50 {floor14 / floor:.2f}x '
+                'the floor with one (rclpy rebuilds its wait set from every entity on each '
+                'wake-up, so the entity count alone costs that much). ')
+        if handler:
+            text += (f'The node-side handlers take {fmt_time(min(handler[k] for k in TARGETED))}'
+                     f' .. {fmt_time(max(handler[k] for k in TARGETED))} in process (floor '
+                     f'callback {fmt_time(handler[FLOOR])}), against p50 excesses of '
+                     f'{fmt_time(min(excess.values()))} .. {fmt_time(max(excess.values()))}. '
+                     'The slowest handlers spend most of their time in validation: '
+                     '`so3.normalize(q, return_norm=True)` in `QuatToolsNode._quaternions` '
+                     'always takes the general array path, and `so3.matrix_to_quat(..., '
+                     'return_error=True)` skips its 3x3 fast path. Even the cheapest handlers '
+                     '(about 10 us) leave an excess above the 14-service floor: per-request '
+                     'work outside the handler (larger request/response types with nested '
+                     'messages and a string, converted by rclpy in Python on both sides) that '
+                     'this benchmark does not break down further.')
+        out.append(text)
+        row = ros['sampling'].get(100_000)
+        if row and poses:
+            r = poses['rows'][100_000]
+            median = fmt_time(statistics.median(row['times']))
+            out.append(
+                f'SampleOrientations 100 000 (median {median}): '
+                f'the client-side deserialization by rclpy alone takes '
+                f'{fmt_time(r["deserialize_message"].best)} and the node-side serialization '
+                f'{fmt_time(r["serialize_message"].best)}, against '
+                f'{fmt_time(r["quats_to_pose_array"].best)} to build the PoseArray: rclpy '
+                'creates or reads 300 000 Python message objects one by one. On a loaded '
+                'machine this grows with the CPU share the processes get.')
+    if poses:
+        out.append('quats_to_pose_array vs its floor: the same construction (object.__new__ + '
+                   'slot stores, GC paused) plus the header; the cyclic GC alone is measured '
+                   'by the "__new__ + slot stores" row (GC on) vs the "GC paused" one.')
+    return out
+
+
+if __name__ == '__main__':
+    main()
