@@ -172,29 +172,33 @@ class QuatToolsNode(Node):
 
     def _quaternion(self, msg, field, notes):
         """Return the unit quaternion of a message field, noting a normalization."""
-        return self._quaternions(messages.quat_from_msg(msg), field, notes)
+        unit, norm = self._normalized(messages.quat_tuple_from_msg(msg), field)
+        if abs(norm - 1.0) > self.settings.quaternion_norm_tolerance:
+            notes.append(f'`{field}` had norm {norm:.9g}; normalized')
+        return unit
 
     def _quaternion_list(self, msgs, field, notes):
         """Return the unit quaternions of a list field, shape (n, 4); n >= 1."""
         self._check_length(field, len(msgs))
-        return self._quaternions(messages.quats_from_msgs(msgs), field, notes)
+        unit, norm = self._normalized(messages.quats_from_msgs(msgs), field)
+        off = np.abs(norm - 1.0) > self.settings.quaternion_norm_tolerance
+        if off.any():
+            notes.append(f'{np.count_nonzero(off)} of {len(msgs)} `{field}` were not unit '
+                         f'(norms {norm.min():.9g} .. {norm.max():.9g}); normalized')
+        return unit
 
-    def _quaternions(self, quats, field, notes):
+    @staticmethod
+    def _normalized(quats, field):
+        """Return (unit quaternions, norms); refuse non-finite and zero (norm < ZERO_NORM) ones."""
         try:
             unit, norm = so3.normalize(quats, return_norm=True)
         except ValueError as error:
             raise ValueError(f'`{field}`: {error}') from None
-        if np.any(norm < ZERO_NORM):
-            raise ValueError(f'`{field}` is a zero quaternion: norm {np.min(norm):.3g} < '
+        smallest = float(np.min(norm)) if np.ndim(norm) else float(norm)
+        if smallest < ZERO_NORM:
+            raise ValueError(f'`{field}` is a zero quaternion: norm {smallest:.3g} < '
                              f'{ZERO_NORM:g}')
-        off = np.abs(norm - 1.0) > self.settings.quaternion_norm_tolerance
-        if np.any(off):
-            if quats.ndim == 1:
-                notes.append(f'`{field}` had norm {float(norm):.9g}; normalized')
-            else:
-                notes.append(f'{np.count_nonzero(off)} of {len(quats)} `{field}` were not unit '
-                             f'(norms {norm.min():.9g} .. {norm.max():.9g}); normalized')
-        return unit
+        return unit, norm
 
     def _check_length(self, field, length):
         if length == 0:

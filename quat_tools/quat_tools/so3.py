@@ -518,6 +518,11 @@ def normalize(q, return_norm=False):
        (length ``|q| = sqrt(q q*)``).
 
     """
+    single = _single_floats(q, 4)
+    if single is not None:
+        unit, norm = _float_split_norm(single)
+        unit = np.array(_canonical_floats(unit))
+        return (unit, np.float64(norm)) if return_norm else unit
     return _unit_quat(q, 'q', return_norm=return_norm)
 
 
@@ -635,6 +640,10 @@ def multiply(p, q):
     return _unit_quat(product, 'product')
 
 
+# Up to this many single rotations, compose() multiplies in plain floats (cheaper than arrays).
+_FLOAT_CHAIN_MAX = 512
+
+
 def compose(qs):
     """
     Return the product ``q0 q1 ... qn`` of a sequence of rotations.
@@ -660,18 +669,30 @@ def compose(qs):
     """
     if isinstance(qs, np.ndarray):
         items = _as_array(qs, 'qs', (4,))
-        if items.ndim < 2:
-            raise ValueError(f'Expected `qs` to have shape (n, ..., 4), got {items.shape}.')
-        if len(items) == 0:
-            return np.broadcast_to(np.array(_IDENTITY), items.shape[1:]).copy()
     else:
-        items = list(qs)
+        items = [_as_array(q, f'qs[{i}]', (4,)) for i, q in enumerate(qs)]
         if not items:
             return np.array(_IDENTITY)
-    result = _unit_quat(items[0], 'qs[0]')
-    for i in range(1, len(items)):
-        result = multiply(result, _unit_quat(items[i], f'qs[{i}]', canonical=False))
-    return result
+        items = np.stack(np.broadcast_arrays(*items))
+    if items.ndim < 2:
+        raise ValueError(f'Expected `qs` to have shape (n, ..., 4), got {items.shape}.')
+    if len(items) == 0:
+        return np.broadcast_to(np.array(_IDENTITY), items.shape[1:]).copy()
+    unit = _unit_quat(items, 'qs', canonical=False)
+    if unit.ndim == 2 and len(unit) <= _FLOAT_CHAIN_MAX:
+        # A short chain of single rotations: the product in plain floats is cheapest.
+        product = unit[0].tolist()
+        for q in unit[1:].tolist():
+            product = _hamilton(product, q)
+        return np.array(_canonical_unit_floats(list(product)))
+    # Pairwise (tree) reduction keeps the order, q0 q1 ... qn = (q0 q1)(q2 q3)..., and takes
+    # log2(n) vectorized products instead of n Python-level ones.
+    product = np.moveaxis(unit, -1, 0)
+    while product.shape[1] > 1:
+        count = product.shape[1]
+        pairs = np.stack(_hamilton(product[:, 0:count - 1:2], product[:, 1::2]))
+        product = np.concatenate([pairs, product[:, count - 1:]], axis=1) if count % 2 else pairs
+    return _unit_quat(np.moveaxis(product[:, 0], 0, -1), 'product')
 
 
 def rotate(q, v):
@@ -939,12 +960,13 @@ def matrix_to_quat(R, tolerance=1e-3, project=False, return_error=False):
     if not (isinstance(tolerance, (int, float, np.floating, np.integer))
             and not isinstance(tolerance, bool) and tolerance >= 0):
         raise ValueError(f'Expected `tolerance` to be a non-negative number, got {tolerance!r}.')
-    if not return_error and not project and type(R) is np.ndarray and R.shape == (3, 3):
+    if not project and type(R) is np.ndarray and R.shape == (3, 3):
         single = _single_floats(R.reshape(9), 9)
         if single is not None:
             result = _matrix_to_quat_floats(single, tolerance)
             if result is not None:
-                return np.array(result)
+                q, error = np.array(result[0]), np.float64(result[1])
+                return (q, error) if return_error else q
     m = _as_array(R, 'R', (3, 3))
     _check_finite(m, 'R')
     error = _check_rotation_matrix(m, 'R', tolerance, project)
@@ -961,14 +983,15 @@ def matrix_to_quat(R, tolerance=1e-3, project=False, return_error=False):
 
 
 def _matrix_to_quat_floats(m, tolerance):
-    """Single-matrix fast path; None unless an exactly orthogonal rotation."""
+    """Single-matrix fast path: (q, orthogonality error), or None unless exactly orthogonal."""
     if not _det3_entries(*m) > 0.0:
         return None
-    if not _orthogonality_error(_FLOAT_OPS, m) <= min(tolerance, _PROJECT_ABOVE):
+    error = _orthogonality_error(_FLOAT_OPS, m)
+    if not error <= min(tolerance, _PROJECT_ABOVE):
         return None
     rows = _shepperd_rows(*m)
     diagonal = [row[i] for i, row in enumerate(rows)]
-    return _canonical_unit_floats(rows[diagonal.index(max(diagonal))])
+    return _canonical_unit_floats(rows[diagonal.index(max(diagonal))]), error
 
 
 _X_AXIS = (1.0, 0.0, 0.0)
@@ -1369,12 +1392,13 @@ def quat_to_euler(q, axes='sxyz', return_gimbal_lock=False):
     """
     i, j, k, m, eps, proper, extrinsic, negative_middle = _intrinsic_setup(axes)
     setup = (eps, proper, extrinsic, negative_middle)
-    single = None if return_gimbal_lock else _single_floats(q, 4)
+    single = _single_floats(q, 4)
     if single is not None:
         unit = _float_split_norm(single)[0]
-        first, middle, third, _ = _euler_from_components(
+        first, middle, third, lock = _euler_from_components(
             _FLOAT_OPS, unit[3], unit[i], unit[j], unit[m], *setup)
-        return np.array([first, middle, third])
+        angles = np.array([first, middle, third])
+        return (angles, np.bool_(lock)) if return_gimbal_lock else angles
     q = _unit_quat(q, 'q', canonical=False)
     result = _blockwise(lambda block: _stack_last(_euler_from_components(
         _ARRAY_OPS, block[:, 3], block[:, i], block[:, j], block[:, m], *setup), (len(block),)),

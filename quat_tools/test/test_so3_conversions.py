@@ -263,6 +263,17 @@ def test_multiply_broadcasts():
     assert_same_rotation(product.reshape(-1, 4), ref.as_quat())
 
 
+@pytest.mark.parametrize('n', [1, 2, 7, 512, 513, 1500])
+def test_compose_long_chains_match_scipy(n):
+    qs = random_quats(n, seed=n)
+    ref = Rotation.from_quat(qs[0])
+    for q in qs[1:]:
+        ref = ref * Rotation.from_quat(q)
+    ours = so3.compose(qs)
+    assert_same_rotation(ours[None], ref.as_quat()[None])
+    assert ours[3] >= 0.0 and abs(np.linalg.norm(ours) - 1.0) < 1e-12
+
+
 def test_compose_is_ordered_product():
     qs = random_quats(6, seed=10)
     ref = Rotation.from_quat(qs[0])
