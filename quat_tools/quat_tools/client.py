@@ -56,11 +56,14 @@ class ServiceCaller:
         """Return True once service ``name`` is available, False after ``timeout_sec``."""
         return self.client(name).wait_for_service(timeout_sec=timeout_sec)
 
-    def call(self, name, request=None, timeout_sec=5.0, **fields):
+    def call(self, name, request=None, timeout_sec=5.0, resend_after_sec=1.0, **fields):
         """
         Call service ``name`` with ``request`` or a request built from ``fields``.
 
-        Raises ``TimeoutError`` when the service is not there or does not answer in time.
+        A request that got no answer after ``resend_after_sec`` is sent again (the wait doubles
+        each time): DDS can drop the first exchange of a freshly matched client and server, and
+        every quat_tools service answers the same request the same way. Raises ``TimeoutError``
+        when the service is not there or does not answer within ``timeout_sec`` in all.
         """
         client = self.client(name)
         if request is None:
@@ -69,10 +72,16 @@ class ServiceCaller:
         if not client.service_is_ready() and not client.wait_for_service(timeout_sec):
             raise TimeoutError(f'service {client.srv_name} is not available')
         future = client.call_async(request)
+        resend_at = time.monotonic() + resend_after_sec
         while not future.done():
-            remaining = deadline - time.monotonic()
-            if remaining <= 0:
+            now = time.monotonic()
+            if now >= deadline:
                 client.remove_pending_request(future)
                 raise TimeoutError(f'no answer from {client.srv_name} in {timeout_sec} s')
-            self.executor.spin_once(timeout_sec=min(remaining, 0.1))
+            if now >= resend_at:
+                client.remove_pending_request(future)
+                future = client.call_async(request)
+                resend_after_sec *= 2.0
+                resend_at = now + resend_after_sec
+            self.executor.spin_once(timeout_sec=min(deadline, resend_at) - now)
         return future.result()

@@ -24,6 +24,7 @@ output quaternions unit with w >= 0, output angles in [0, pi].
 
 from dataclasses import dataclass
 import math
+import reprlib
 
 import numpy as np
 import rclpy
@@ -288,7 +289,7 @@ class QuatToolsNode(Node):
     def _sample_orientations(self, request, response, notes):
         method = request.method or 'random'
         if method not in SAMPLING_METHODS:
-            raise ValueError(f'`method` {method!r} is unknown; use one of '
+            raise ValueError(f'`method` {reprlib.repr(method)} is unknown; use one of '
                              f'{", ".join(SAMPLING_METHODS)} (empty = random)')
         self._check_count('count', request.count)
         max_angle = request.max_angle
@@ -319,7 +320,11 @@ class QuatToolsNode(Node):
             if not max_step > 0.0 or not math.isfinite(max_step):
                 raise ValueError('give `steps` > 0 or a finite `max_step_angle` > 0, got steps '
                                  f'{steps} and max_step_angle {max_step!r}')
-            self._check_count('steps', math.ceil(so3.distance(a, b) / max_step) + 1)
+            steps_needed = float(so3.distance(a, b)) / max_step  # inf for a subnormal step
+            if steps_needed > self.settings.max_sample_count:
+                raise ValueError(f'`max_step_angle` {max_step!r} needs {steps_needed:.3g} steps, '
+                                 f'more than max_sample_count {self.settings.max_sample_count}')
+            self._check_count('steps', math.ceil(steps_needed) + 1)
             path = so3.interpolate(a, b, max_step=max_step)
         response.orientations = messages.quats_to_msgs(path)
 

@@ -1,0 +1,1006 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Generated requests with independent answers (scipy, transforms3d), and a client process.
+
+Imported by ``test_reliability.py``: :func:`good_case` draws a valid request for any service
+together with a check of its answer against scipy/transforms3d (never against quat_tools), and
+:func:`bad_case` draws an invalid request of a named class with the words its refusal must
+contain. Run as a script it is one client process of the load, soak and fault tests::
+
+    python reliability_worker.py --server /quat_tools --calls 250 --seed 3 [--go]
+        [--duration 600] [--bad-fraction 0.1] [--wait 20]
+    python reliability_worker.py --server /quat_tools --flood 3
+
+The first form prints ``READY`` once every service is there (with ``--go`` it then waits for a
+line on stdin, so that all clients start together), makes ``--calls`` checked calls (or fewer
+if ``--duration`` seconds pass first) and prints one JSON line with its figures. ``--flood``
+sends large requests without waiting for their answers, prints ``SENT`` and sleeps until it is
+killed (bounded by ``--duration``). Every loop is bounded in count and time.
+"""
+
+import argparse
+from dataclasses import dataclass, field
+from functools import reduce
+import hashlib
+import json
+import math
+import os
+import sys
+import time
+
+from geometry_msgs.msg import Quaternion, Vector3
+import numpy as np
+from oracle import ALL_TF_AXES, from_msg, to_msg, vec_from_msg, vec_msg
+from scipy.spatial.transform import Rotation, Slerp
+import transforms3d.euler as t3d_euler
+
+NAN, INF = math.nan, math.inf
+UINT32_MAX = 2 ** 32 - 1
+DEFAULT_MAX_COUNT = 100_000  # the node's default max_sample_count
+SCIPY_AXES = ('xyz', 'zyx', 'zxz', 'yxy', 'XYZ', 'ZYX', 'ZXZ', 'YXY')
+QUATERNION_SERVICES = ('quaternion_to_matrix', 'quaternion_to_axis_angle', 'quaternion_to_euler')
+MATRIX_SERVICES = ('matrix_to_quaternion', 'matrix_to_axis_angle')
+AXIS_ANGLE_SERVICES = ('axis_angle_to_quaternion', 'axis_angle_to_matrix')
+ALL_SERVICES = QUATERNION_SERVICES + MATRIX_SERVICES + AXIS_ANGLE_SERVICES + (
+    'euler_to_quaternion', 'compose_orientations', 'orientation_distance',
+    'sample_orientations', 'interpolate_orientations', 'average_orientations',
+    'nearest_orientation')
+# Seeded SampleOrientations requests: every client draws these; all answers of one seed must be
+# bit-identical in every client and in an idle call (no shared random state in the node).
+SEEDED_SAMPLES = {
+    seed: dict(count=40 + 13 * seed, seed=seed,
+               max_angle=0.0 if seed % 2 == 0 else 0.2 + 0.3 * seed,
+               center=Quaternion(x=0.5, y=-0.5, z=0.5, w=0.5))
+    for seed in range(8)}
+
+
+@dataclass
+class Case:
+    """One request: its service, fields, and how to judge the answer."""
+
+    service: str
+    fields: dict
+    kind: str  # 'good', 'extreme' (refusal or correct answer) or a bad-input class
+    check: object = None  # good/extreme: check(response) -> None or (key, digest); raises
+    words: list = field(default_factory=list)  # bad: words the message must contain
+
+
+class WrongAnswer(AssertionError):
+    """An answer that disagrees with the independent oracle."""
+
+
+def _require(condition, what):
+    if not condition:
+        raise WrongAnswer(what)
+
+
+# ------------------------------------------------------------------ oracle helpers
+
+def unit_quaternion(rng):
+    """Return a random unit [x, y, z, w], w of either sign."""
+    q = rng.normal(size=4)
+    return q / np.linalg.norm(q)
+
+
+def _same_rotation(q_ours, q_expected, atol=1e-9):
+    q_ours = np.asarray(q_ours, dtype=float)
+    q_expected = np.asarray(q_expected, dtype=float)
+    q_expected = q_expected / np.linalg.norm(q_expected)
+    gap = min(np.abs(q_ours - q_expected).max(), np.abs(q_ours + q_expected).max())
+    _require(gap < atol, f'rotation {q_ours} != expected {q_expected} (gap {gap:.3g})')
+
+
+def _canonical_unit(q, atol=1e-12):
+    q = np.asarray(q, dtype=float)
+    _require(np.isfinite(q).all(), f'non-finite quaternion {q}')
+    _require(abs(np.linalg.norm(q) - 1.0) < atol, f'not unit: {q}')
+    _require(q[3] >= 0.0, f'w < 0: {q}')
+
+
+def _close(ours, expected, atol, what):
+    ours, expected = np.asarray(ours, dtype=float), np.asarray(expected, dtype=float)
+    _require(ours.shape == expected.shape and np.allclose(ours, expected, rtol=0, atol=atol),
+             f'{what}: {ours} != expected {expected}')
+
+
+def _ok(response):
+    _require(response.success, f'refused a valid request: {response.message!r}')
+
+
+def scipy_product(quats):
+    """Return R0 R1 ... Rn of the rows of quats with scipy (pairwise, order kept)."""
+    rotations = Rotation.from_quat(quats)
+    while len(rotations) > 1:
+        if len(rotations) % 2:
+            head, rotations = rotations[:1], rotations[1:]
+            rotations = Rotation.concatenate([head * rotations[:1], rotations[1:]])
+            continue
+        rotations = rotations[0::2] * rotations[1::2]
+    return rotations[0]
+
+
+def poses_quats(poses):
+    """Return the orientations of a PoseArray as an (n, 4) array."""
+    return np.array([(p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w)
+                     for p in poses.poses], dtype=float).reshape(-1, 4)
+
+
+# ------------------------------------------------------------------ good requests
+
+SCALES = (1.0, 1.0, 1.0, 1.0, 3.5, 0.25, 1e-3, 1e150)
+
+
+def _scale(rng):
+    return SCALES[rng.integers(len(SCALES))]
+
+
+def _check_matrix_msg(matrix, expected):
+    _close(np.reshape(matrix, (3, 3)), expected, 1e-9, 'matrix')
+
+
+def _check_axis_angle(response, q):
+    axis, angle = vec_from_msg(response.axis), response.angle
+    _require(abs(np.linalg.norm(axis) - 1.0) < 1e-12, f'axis not unit: {axis}')
+    _require(0.0 <= angle <= math.pi, f'angle {angle} outside [0, pi]')
+    _require(abs(angle - Rotation.from_quat(q).magnitude()) < 1e-9, f'angle {angle}')
+    _same_rotation(Rotation.from_rotvec(axis * angle).as_quat(), q)
+
+
+def _good_quaternion_to_matrix(rng):
+    q = unit_quaternion(rng)
+
+    def check(r):
+        _ok(r)
+        _check_matrix_msg(r.matrix, Rotation.from_quat(q).as_matrix())
+    return dict(quaternion=to_msg(q * _scale(rng))), check
+
+
+def _good_matrix_to_quaternion(rng):
+    q = unit_quaternion(rng)
+    matrix = Rotation.from_quat(q).as_matrix()
+
+    def check(r):
+        _ok(r)
+        _canonical_unit(from_msg(r.quaternion))
+        _same_rotation(from_msg(r.quaternion), q)
+        _require(r.orthogonality_error < 1e-12, f'orthogonality_error {r.orthogonality_error}')
+    return dict(matrix=matrix.ravel()), check
+
+
+def _good_quaternion_to_axis_angle(rng):
+    q = unit_quaternion(rng)
+
+    def check(r):
+        _ok(r)
+        _check_axis_angle(r, q)
+    return dict(quaternion=to_msg(q * _scale(rng))), check
+
+
+def _good_matrix_to_axis_angle(rng):
+    q = unit_quaternion(rng)
+
+    def check(r):
+        _ok(r)
+        _check_axis_angle(r, q)
+    return dict(matrix=Rotation.from_quat(q).as_matrix().ravel()), check
+
+
+def _axis_angle_input(rng):
+    axis = rng.normal(size=3) * rng.choice([1.0, 0.01, 100.0])
+    angle = float(rng.uniform(-4 * math.pi, 4 * math.pi))
+    expected = Rotation.from_rotvec(axis / np.linalg.norm(axis) * angle)
+    return dict(axis=vec_msg(axis), angle=angle), expected
+
+
+def _good_axis_angle_to_quaternion(rng):
+    fields, expected = _axis_angle_input(rng)
+
+    def check(r):
+        _ok(r)
+        _canonical_unit(from_msg(r.quaternion))
+        _same_rotation(from_msg(r.quaternion), expected.as_quat())
+    return fields, check
+
+
+def _good_axis_angle_to_matrix(rng):
+    fields, expected = _axis_angle_input(rng)
+
+    def check(r):
+        _ok(r)
+        _check_matrix_msg(r.matrix, expected.as_matrix())
+    return fields, check
+
+
+def _good_quaternion_to_euler(rng):
+    q = unit_quaternion(rng)
+    axes = str(rng.choice(ALL_TF_AXES + list(SCIPY_AXES) + ['']))
+
+    def check(r):
+        _ok(r)
+        angles = np.asarray(r.angles)
+        _require(np.isfinite(angles).all(), f'angles {angles}')
+        if axes in SCIPY_AXES:
+            matrix = Rotation.from_euler(axes, angles).as_matrix()
+        else:
+            matrix = t3d_euler.euler2mat(*angles, axes or 'sxyz')
+        _close(matrix, Rotation.from_quat(q).as_matrix(), 1e-9, f'euler {axes!r} {angles}')
+    return dict(quaternion=to_msg(q * _scale(rng)), axes=axes), check
+
+
+def _good_euler_to_quaternion(rng):
+    angles = rng.uniform(-math.pi, math.pi, size=3)
+    axes = str(rng.choice(ALL_TF_AXES + list(SCIPY_AXES) + ['']))
+    if axes in SCIPY_AXES:
+        expected = Rotation.from_euler(axes, angles).as_quat()
+    else:
+        expected = np.roll(t3d_euler.euler2quat(*angles, axes or 'sxyz'), -1)
+
+    def check(r):
+        _ok(r)
+        _canonical_unit(from_msg(r.quaternion))
+        _same_rotation(from_msg(r.quaternion), expected)
+    return dict(angles=angles, axes=axes), check
+
+
+def _good_compose(rng):
+    quats = np.array([unit_quaternion(rng) for _ in range(rng.integers(1, 8))])
+    expected = reduce(lambda a, b: a * b, [Rotation.from_quat(q) for q in quats]).as_quat()
+
+    def check(r):
+        _ok(r)
+        _canonical_unit(from_msg(r.orientation))
+        _same_rotation(from_msg(r.orientation), expected)
+    return dict(orientations=[to_msg(q * _scale(rng)) for q in quats]), check
+
+
+def _good_distance(rng):
+    a, b = unit_quaternion(rng), unit_quaternion(rng)
+    expected = (Rotation.from_quat(a).inv() * Rotation.from_quat(b)).magnitude()
+
+    def check(r):
+        _ok(r)
+        _require(abs(r.angle - expected) < 1e-9, f'distance {r.angle} != {expected}')
+    return dict(a=to_msg(a * _scale(rng)), b=to_msg(b)), check
+
+
+def _check_samples(r, count, center=None, max_angle=0.0):
+    _ok(r)
+    quats = poses_quats(r.poses)
+    _require(quats.shape == (count, 4), f'{len(quats)} samples, asked for {count}')
+    _require(np.isfinite(quats).all(), 'non-finite sample')
+    _require(np.abs(np.linalg.norm(quats, axis=1) - 1).max() < 1e-12, 'sample not unit')
+    _require((quats[:, 3] >= 0).all(), 'sample with w < 0')
+    positions = np.array([(p.position.x, p.position.y, p.position.z) for p in r.poses.poses])
+    _require(not positions.any(), 'sample pose not at the origin')
+    if max_angle > 0.0:
+        angles = (Rotation.from_quat(center).inv() * Rotation.from_quat(quats)).magnitude()
+        _require(angles.max() <= max_angle + 1e-9, f'sample {angles.max()} > {max_angle}')
+    return quats
+
+
+def seeded_sample_case(seed):
+    """Return the seeded SampleOrientations case of SEEDED_SAMPLES[seed]."""
+    fields = SEEDED_SAMPLES[seed]
+
+    def check(r):
+        quats = _check_samples(r, fields['count'], from_msg(fields['center']),
+                               fields['max_angle'])
+        return seed, hashlib.sha256(quats.tobytes()).hexdigest()[:16]
+    return Case('sample_orientations', dict(fields), 'good', check)
+
+
+def _good_sample(rng):
+    choice = rng.integers(4)
+    count = int(rng.integers(1, 120))
+    center, max_angle = None, 0.0
+    if choice == 0:
+        fields = dict(count=count, method='super_fibonacci')
+    elif choice == 1:
+        center = unit_quaternion(rng)
+        max_angle = float(rng.uniform(1e-3, math.pi))
+        fields = dict(count=count, center=to_msg(center), max_angle=max_angle)
+    else:
+        fields = dict(count=count, method='random' if choice == 2 else '')
+
+    def check(r):
+        _check_samples(r, count, center, max_angle)
+    return fields, check
+
+
+def _good_interpolate(rng):
+    a, b = unit_quaternion(rng), unit_quaternion(rng)
+    distance = (Rotation.from_quat(a).inv() * Rotation.from_quat(b)).magnitude()
+    if rng.integers(2):
+        steps = int(rng.integers(1, 30))
+        fields = dict(a=to_msg(a), b=to_msg(b), steps=steps)
+    else:
+        max_step = float(rng.uniform(0.05, 1.0))
+        steps = max(1, math.ceil(distance / max_step))
+        fields = dict(a=to_msg(a), b=to_msg(b), max_step_angle=max_step)
+    expected = Slerp([0.0, 1.0], Rotation.from_quat([a, b]))(np.linspace(0.0, 1.0, steps + 1))
+
+    def check(r):
+        _ok(r)
+        path = np.array([from_msg(q) for q in r.orientations]).reshape(-1, 4)
+        _require(len(path) == steps + 1, f'{len(path)} orientations, expected {steps + 1}')
+        for ours, theirs in zip(path, expected.as_quat()):
+            _canonical_unit(ours)
+            _same_rotation(ours, theirs, atol=1e-8)
+    return fields, check
+
+
+def _good_average(rng):
+    center = Rotation.from_quat(unit_quaternion(rng))
+    n = int(rng.integers(1, 9))
+    spread = Rotation.from_rotvec(rng.normal(scale=0.3, size=(n, 3)))
+    quats = (center * spread).as_quat() * rng.choice([-1.0, 1.0], size=(n, 1))
+    weights = rng.uniform(0.1, 2.0, size=n) if rng.integers(2) else None
+    expected = Rotation.from_quat(quats).mean(weights).as_quat()
+
+    def check(r):
+        _ok(r)
+        _canonical_unit(from_msg(r.orientation))
+        _same_rotation(from_msg(r.orientation), expected, atol=1e-8)
+    fields = dict(orientations=[to_msg(q) for q in quats])
+    if weights is not None:
+        fields['weights'] = weights.tolist()
+    return fields, check
+
+
+def _good_nearest(rng):
+    query = unit_quaternion(rng)
+    candidates = np.array([unit_quaternion(rng) for _ in range(rng.integers(1, 25))])
+    angles = (Rotation.from_quat(candidates).inv() * Rotation.from_quat(query)).magnitude()
+
+    def check(r):
+        _ok(r)
+        _require(r.index == int(np.argmin(angles)), f'index {r.index} != {np.argmin(angles)}')
+        _require(abs(r.angle - angles.min()) < 1e-9, f'angle {r.angle} != {angles.min()}')
+        _close(r.angles, angles, 1e-9, 'angles')
+    return dict(query=to_msg(query), candidates=[to_msg(q) for q in candidates]), check
+
+
+GOOD = {
+    'quaternion_to_matrix': _good_quaternion_to_matrix,
+    'matrix_to_quaternion': _good_matrix_to_quaternion,
+    'quaternion_to_axis_angle': _good_quaternion_to_axis_angle,
+    'axis_angle_to_quaternion': _good_axis_angle_to_quaternion,
+    'matrix_to_axis_angle': _good_matrix_to_axis_angle,
+    'axis_angle_to_matrix': _good_axis_angle_to_matrix,
+    'quaternion_to_euler': _good_quaternion_to_euler,
+    'euler_to_quaternion': _good_euler_to_quaternion,
+    'compose_orientations': _good_compose,
+    'orientation_distance': _good_distance,
+    'sample_orientations': _good_sample,
+    'interpolate_orientations': _good_interpolate,
+    'average_orientations': _good_average,
+    'nearest_orientation': _good_nearest,
+}
+assert set(GOOD) == set(ALL_SERVICES)
+
+
+def good_case(rng, service=None):
+    """Return a valid request (a random service unless given) with the check of its answer."""
+    service = service or ALL_SERVICES[rng.integers(len(ALL_SERVICES))]
+    fields, check = GOOD[service](rng)
+    return Case(service, fields, 'good', check)
+
+
+# ------------------------------------------------------------------ extreme but valid requests
+
+def extreme_case(rng):
+    """
+    Return a request with extreme but finite values, and the check of its answer.
+
+    Quaternions of norm < 1e-12 are refused as zero (node.ZERO_NORM); just above they are
+    normalized. Everything else must succeed and be right.
+    """
+    q = unit_quaternion(rng)
+    choice = rng.integers(5)
+    if choice == 0:  # huge quaternion: must be normalized
+        scale = float(rng.choice([1e300, 1e200, 2.0 ** 1000]))
+        fields = dict(quaternion=to_msg(q * scale))
+
+        def check(r):
+            _ok(r)
+            _check_matrix_msg(r.matrix, Rotation.from_quat(q).as_matrix())
+        return Case('quaternion_to_matrix', fields, 'extreme', check)
+    if choice == 1:  # tiny quaternion: below 1e-12 refused as zero, above normalized
+        scale = float(rng.choice([1e-300, 1e-200, 1e-13, 2.0 ** -1060, 1e-11, 1e-9]))
+
+        def check(r):
+            if scale < 1e-12:
+                _require(not r.success and 'zero' in r.message.lower(),
+                         f'norm {scale:g} not refused as zero: {r.success} {r.message!r}')
+                return None
+            _ok(r)
+            _check_matrix_msg(r.matrix, Rotation.from_quat(q).as_matrix())
+        return Case('quaternion_to_matrix', dict(quaternion=to_msg(q * scale)), 'extreme', check)
+    if choice == 2:  # huge angle: ulp(angle) >> 2 pi, but the axis must be kept
+        axis = rng.normal(size=3)
+        angle = float(rng.choice([1e300, -1e200, 1e17]))
+
+        def check(r):
+            _ok(r)
+            quat = from_msg(r.quaternion)
+            _canonical_unit(quat)
+            vector = quat[:3]
+            if np.linalg.norm(vector) > 1e-6:
+                cosine = abs(vector @ axis) / np.linalg.norm(vector) / np.linalg.norm(axis)
+                _require(cosine > 1 - 1e-9, f'huge angle changed the axis: {quat} vs {axis}')
+        return Case('axis_angle_to_quaternion', dict(axis=vec_msg(axis), angle=angle),
+                    'extreme', check)
+    if choice == 3:  # tiny / huge axis: normalized
+        axis = rng.normal(size=3) * float(rng.choice([1e-300, 1e300, 1e-150]))
+        angle = float(rng.uniform(-3, 3))
+        unit = axis / np.max(np.abs(axis))
+        expected = Rotation.from_rotvec(unit / np.linalg.norm(unit) * angle).as_quat()
+
+        def check(r):
+            _ok(r)
+            _same_rotation(from_msg(r.quaternion), expected)
+        return Case('axis_angle_to_quaternion', dict(axis=vec_msg(axis), angle=angle),
+                    'extreme', check)
+    # equal-weight average with huge weights
+    quats = (Rotation.from_quat(q) * Rotation.from_rotvec(
+        rng.normal(scale=0.2, size=(3, 3)))).as_quat()
+    weights = [1e300, 1e300, 5e299]
+    expected = Rotation.from_quat(quats).mean([2.0, 2.0, 1.0]).as_quat()
+
+    def check(r):
+        _ok(r)
+        _same_rotation(from_msg(r.orientation), expected, atol=1e-8)
+    return Case('average_orientations', dict(
+        orientations=[to_msg(x) for x in quats], weights=weights), 'extreme', check)
+
+
+# ------------------------------------------------------------------ bad requests
+
+_BIG = {}
+
+
+def oversized_quaternions(count=DEFAULT_MAX_COUNT + 1):
+    """Return a cached list of `count` identity-ish Quaternion messages (shared, read-only)."""
+    if count not in _BIG:
+        _BIG[count] = [Quaternion(x=0.0, y=0.0, z=0.0, w=1.0) for _ in range(count)]
+    return _BIG[count]
+
+
+def _poison(rng, nonfinite):
+    if nonfinite == 'nan':
+        return NAN
+    return float(rng.choice([INF, -INF]))
+
+
+def _bad_quaternion_msg(rng, kind):
+    """Return a Quaternion message that is invalid in the way `kind` says, and its words."""
+    values = unit_quaternion(rng)
+    if kind == 'zero_norm':
+        return Quaternion(x=0.0, y=0.0, z=0.0, w=rng.choice([0.0, -0.0])), ['zero']
+    values[rng.integers(4)] = _poison(rng, kind)
+    return to_msg(values), ['finite']
+
+
+def _bad_matrix(rng, kind):
+    rotation = Rotation.from_quat(unit_quaternion(rng)).as_matrix()
+    if kind in ('nan', 'inf'):
+        flat = rotation.ravel().copy()
+        flat[rng.integers(9)] = _poison(rng, kind)
+        return flat, ['matrix', 'finite']
+    if kind == 'reflection':
+        mirror = np.diag(rng.permutation([-1.0, 1.0, 1.0]))
+        if rng.integers(2):
+            mirror = -np.eye(3)
+        return (rotation @ mirror).ravel(), ['matrix', 'det']
+    if kind == 'non_orthonormal':
+        noise = rng.normal(size=(3, 3)) * float(rng.choice([0.01, 0.1, 1.0]))
+        return (rotation + noise).ravel(), ['matrix']
+    if kind == 'singular':
+        matrix = rotation.copy()
+        matrix[rng.integers(3)] = 0.0
+        return matrix.ravel(), ['matrix', 'det']
+    # 'huge_tiny'
+    return (rotation * float(rng.choice([1e300, 1e-300, 1e10, 0.0]))).ravel(), ['matrix']
+
+
+def _bad_axes(rng):
+    choices = ['sxyy', 'xyzw', 'qxyz', 'xxy', 'x', 'XYz', ' xyz', 'sxyz ', 'rxyzz', 'é', 'ZZZ',
+               'x' * 5000, 'sxyz' * 100, 'ry', '\t', 'xyz\n']
+    return choices[rng.integers(len(choices))]
+
+
+def bad_case(rng, kind, service=None):
+    """
+    Return an invalid request of class `kind` (for a random fitting service unless given).
+
+    Classes: nan, inf, zero_norm, huge_tiny, non_orthonormal, reflection, singular, bad_axes,
+    empty_list, oversized_list, bad_count, bad_method, bad_max_angle, bad_steps, bad_weights.
+    """
+    q = to_msg(unit_quaternion(rng))
+    services = BAD_SERVICES[kind]
+    service = service or services[rng.integers(len(services))]
+    if kind in ('nan', 'inf', 'zero_norm') and service in QUATERNION_SERVICES:
+        msg, words = _bad_quaternion_msg(rng, kind)
+        return Case(service, dict(quaternion=msg), kind, words=['quaternion'] + words)
+    if service in MATRIX_SERVICES:
+        matrix, words = _bad_matrix(rng, kind)
+        # project_to_nearest must not rescue these (it would rescue non_orthonormal/huge_tiny)
+        project = kind in ('nan', 'inf', 'reflection', 'singular') and bool(rng.integers(2))
+        return Case(service, dict(matrix=matrix, project_to_nearest=project), kind, words=words)
+    if service in AXIS_ANGLE_SERVICES:
+        axis, angle = rng.normal(size=3), float(rng.uniform(-3, 3))
+        if kind == 'zero_norm':
+            return Case(service, dict(axis=Vector3(), angle=angle or 1.0), kind,
+                        words=['axis', 'zero'])
+        if rng.integers(2):
+            axis[rng.integers(3)] = _poison(rng, kind)
+        else:
+            angle = _poison(rng, kind)
+        return Case(service, dict(axis=vec_msg(axis), angle=angle), kind, words=['finite'])
+    if service == 'quaternion_to_euler':  # bad_axes
+        axes = _bad_axes(rng)
+        words = ['axes'] + ([axes.strip().lower()] if 0 < len(axes.strip()) < 10 else [])
+        return Case(service, dict(quaternion=q, axes=axes), kind, words=words)
+    if service == 'euler_to_quaternion':
+        angles = rng.uniform(-3, 3, size=3)
+        if kind == 'bad_axes':
+            return Case(service, dict(angles=angles, axes=_bad_axes(rng)), kind, words=['axes'])
+        angles[rng.integers(3)] = _poison(rng, kind)
+        return Case(service, dict(angles=angles, axes=str(rng.choice(ALL_TF_AXES))), kind,
+                    words=['finite'])
+    if service == 'orientation_distance':
+        msg, words = _bad_quaternion_msg(rng, kind)
+        name = 'ab'[rng.integers(2)]
+        other = 'ab'.replace(name, '')
+        return Case(service, {name: msg, other: q}, kind, words=[f'`{name}`'] + words)
+    if service in ('compose_orientations', 'average_orientations'):
+        return _bad_list_case(rng, kind, service, 'orientations', {})
+    if service == 'nearest_orientation':
+        if kind in ('nan', 'inf', 'zero_norm') and rng.integers(2):
+            msg, words = _bad_quaternion_msg(rng, kind)
+            candidates = [to_msg(unit_quaternion(rng)) for _ in range(3)]
+            return Case(service, dict(query=msg, candidates=candidates), kind,
+                        words=['query'] + words)
+        return _bad_list_case(rng, kind, service, 'candidates', dict(query=q))
+    if service == 'sample_orientations':
+        return _bad_sample_case(rng, kind)
+    if service == 'interpolate_orientations':
+        return _bad_interpolate_case(rng, kind)
+    raise AssertionError(f'no {kind} case for {service}')
+
+
+def _bad_list_case(rng, kind, service, name, fields):
+    n = int(rng.integers(1, 6))
+    quats = [to_msg(unit_quaternion(rng)) for _ in range(n)]
+    if kind == 'empty_list':
+        return Case(service, {**fields, name: []}, kind, words=[name, 'empty'])
+    if kind == 'oversized_list':
+        return Case(service, {**fields, name: oversized_quaternions()}, kind,
+                    words=[name, str(DEFAULT_MAX_COUNT + 1), 'max_sample_count'])
+    if kind == 'bad_weights':
+        weights = rng.uniform(0.1, 1.0, size=n).tolist()
+        choice = rng.integers(5)
+        if choice == 0:
+            weights[rng.integers(n)] = float(rng.choice([NAN, INF, -INF]))
+        elif choice == 1:
+            weights[rng.integers(n)] = -float(rng.uniform(0.1, 1e300))
+        elif choice == 2:
+            weights = [0.0] * n
+        elif choice == 3:
+            weights = weights + [1.0]
+        else:
+            weights = weights[:-1] or [1.0, 1.0]
+        return Case(service, {**fields, name: quats, 'weights': weights}, kind,
+                    words=['weights'])
+    msg, words = _bad_quaternion_msg(rng, kind)
+    quats[rng.integers(n)] = msg
+    return Case(service, {**fields, name: quats}, kind, words=[name] + words)
+
+
+def _bad_sample_case(rng, kind):
+    service = 'sample_orientations'
+    count = int(rng.integers(1, 50))
+    if kind == 'bad_count':
+        count = int(rng.choice([0, DEFAULT_MAX_COUNT + 1, 2 * DEFAULT_MAX_COUNT, UINT32_MAX]))
+        method = str(rng.choice(['', 'random', 'super_fibonacci']))
+        return Case(service, dict(count=count, method=method), kind, words=['count', str(count)])
+    if kind == 'bad_method':
+        method = str(rng.choice(['sobol', 'RANDOM', 'random ', 'fibonacci', 'x' * 3000, 'é']))
+        words = ['method', 'super_fibonacci'] + ([method] if len(method) < 20 else [])
+        return Case(service, dict(count=count, method=method), kind, words=words)
+    if kind == 'bad_max_angle':
+        max_angle = float(rng.choice([-0.1, -1e-300, 3.2, 1e300, NAN, INF, -INF]))
+        if rng.integers(4) == 0:
+            return Case(service, dict(count=count, method='super_fibonacci', max_angle=0.5),
+                        kind, words=['max_angle', 'super_fibonacci'])
+        return Case(service, dict(count=count, max_angle=max_angle), kind, words=['max_angle'])
+    # nan / inf / zero_norm in the center of a ball
+    msg, words = _bad_quaternion_msg(rng, kind)
+    return Case(service, dict(count=count, max_angle=0.5, center=msg), kind,
+                words=['center'] + words)
+
+
+def _bad_interpolate_case(rng, kind):
+    service = 'interpolate_orientations'
+    a, b = to_msg(unit_quaternion(rng)), to_msg(unit_quaternion(rng))
+    if kind == 'bad_steps':
+        choice = rng.integers(4)
+        if choice == 0:  # both given
+            return Case(service, dict(a=a, b=b, steps=3, max_step_angle=0.1), kind,
+                        words=['steps', 'max_step_angle'])
+        if choice == 1:  # steps + 1 above max_sample_count
+            steps = int(rng.choice([DEFAULT_MAX_COUNT, UINT32_MAX]))
+            return Case(service, dict(a=a, b=b, steps=steps), kind, words=['steps'])
+        if choice == 2:  # neither
+            max_step = float(rng.choice([0.0, -0.5, NAN, INF, -INF]))
+            return Case(service, dict(a=a, b=b, max_step_angle=max_step), kind,
+                        words=['max_step_angle'])
+        # a step so small that the path would exceed max_sample_count
+        max_step = float(rng.choice([1e-6, 1e-300, 5e-324]))
+        b = to_msg(Rotation.from_rotvec([0.0, 0.0, 1.0]).as_quat())
+        return Case(service, dict(a=Quaternion(), b=b, max_step_angle=max_step), kind,
+                    words=['steps'])
+    msg, words = _bad_quaternion_msg(rng, kind)
+    name = 'ab'[rng.integers(2)]
+    fields = dict(a=a, b=b, steps=4)
+    fields[name] = msg
+    return Case(service, fields, kind, words=[f'`{name}`'] + words)
+
+
+BAD_SERVICES = {
+    'nan': ALL_SERVICES,
+    'inf': ALL_SERVICES,
+    'zero_norm': QUATERNION_SERVICES + AXIS_ANGLE_SERVICES + (
+        'compose_orientations', 'orientation_distance', 'sample_orientations',
+        'interpolate_orientations', 'average_orientations', 'nearest_orientation'),
+    'huge_tiny': MATRIX_SERVICES,
+    'non_orthonormal': MATRIX_SERVICES,
+    'reflection': MATRIX_SERVICES,
+    'singular': MATRIX_SERVICES,
+    'bad_axes': ('quaternion_to_euler', 'euler_to_quaternion'),
+    'empty_list': ('compose_orientations', 'average_orientations', 'nearest_orientation'),
+    'oversized_list': ('compose_orientations', 'average_orientations', 'nearest_orientation'),
+    'bad_count': ('sample_orientations',),
+    'bad_method': ('sample_orientations',),
+    'bad_max_angle': ('sample_orientations',),
+    'bad_steps': ('interpolate_orientations',),
+    'bad_weights': ('average_orientations',),
+}
+BAD_KINDS = tuple(BAD_SERVICES)
+
+
+def corner_cases():
+    """
+    Return the deterministic bad requests: every non-finite value in every field, every limit.
+
+    The fuzz runs these first, then random ones (:func:`bad_case`) up to its count.
+    """
+    cases = []
+    q = np.array([0.1, -0.2, 0.3, 0.9]) / np.linalg.norm([0.1, -0.2, 0.3, 0.9])
+    good = to_msg(q)
+    rotation = Rotation.from_quat(q).as_matrix()
+    poisons = (('nan', NAN), ('inf', INF), ('inf', -INF))
+
+    def add(service, fields, kind, *words):
+        cases.append(Case(service, fields, kind, words=list(words)))
+
+    def poisoned(index, value):
+        values = q.copy()
+        values[index] = value
+        return to_msg(values)
+
+    zeros = (Quaternion(x=0.0, y=0.0, z=0.0, w=0.0), Quaternion(x=-0.0, y=0.0, z=-0.0, w=-0.0))
+    for index in range(4):
+        for kind, value in poisons:
+            bad = poisoned(index, value)
+            for service in QUATERNION_SERVICES:
+                add(service, dict(quaternion=bad), kind, 'quaternion', 'finite')
+            add('orientation_distance', dict(a=bad, b=good), kind, '`a`', 'finite')
+            add('orientation_distance', dict(a=good, b=bad), kind, '`b`', 'finite')
+            add('interpolate_orientations', dict(a=bad, b=good, steps=3), kind, '`a`', 'finite')
+            add('interpolate_orientations', dict(a=good, b=bad, steps=3), kind, '`b`', 'finite')
+            add('sample_orientations', dict(count=5, center=bad, max_angle=0.5), kind, 'center',
+                'finite')
+            add('nearest_orientation', dict(query=bad, candidates=[good]), kind, 'query',
+                'finite')
+            add('nearest_orientation', dict(query=good, candidates=[good, bad, good]), kind,
+                'candidates', 'finite')
+            for service in ('compose_orientations', 'average_orientations'):
+                add(service, dict(orientations=[good, bad, good]), kind, 'orientations',
+                    'finite')
+    for zero in zeros:
+        for service in QUATERNION_SERVICES:
+            add(service, dict(quaternion=zero), 'zero_norm', 'quaternion', 'zero')
+        add('orientation_distance', dict(a=zero, b=good), 'zero_norm', '`a`', 'zero')
+        add('orientation_distance', dict(a=good, b=zero), 'zero_norm', '`b`', 'zero')
+        add('interpolate_orientations', dict(a=good, b=zero, steps=2), 'zero_norm', '`b`',
+            'zero')
+        add('sample_orientations', dict(count=5, center=zero, max_angle=0.5), 'zero_norm',
+            'center', 'zero')
+        add('nearest_orientation', dict(query=zero, candidates=[good]), 'zero_norm', 'query',
+            'zero')
+        for service in ('compose_orientations', 'average_orientations'):
+            add(service, dict(orientations=[good, zero]), 'zero_norm', 'orientations', 'zero')
+    for service in AXIS_ANGLE_SERVICES:
+        for angle in (1.0, -1e-300, math.pi):
+            add(service, dict(axis=Vector3(), angle=angle), 'zero_norm', 'axis', 'zero')
+        for index in range(4):
+            for kind, value in poisons:
+                axis, angle = [0.3, -0.4, 0.5], 0.7
+                if index < 3:
+                    axis[index] = value
+                else:
+                    angle = value
+                add(service, dict(axis=vec_msg(axis), angle=angle), kind, 'finite')
+    for index in range(3):
+        for kind, value in poisons:
+            angles = [0.1, 0.2, 0.3]
+            angles[index] = value
+            add('euler_to_quaternion', dict(angles=angles), kind, 'finite')
+    for service in MATRIX_SERVICES:
+        for index in range(9):
+            for kind, value in poisons:
+                flat = rotation.ravel().copy()
+                flat[index] = value
+                for project in (False, True):
+                    add(service, dict(matrix=flat, project_to_nearest=project), kind, 'matrix',
+                        'finite')
+        for mirror in ([-1.0, 1.0, 1.0], [1.0, -1.0, 1.0], [1.0, 1.0, -1.0], [-1.0] * 3):
+            for project in (False, True):
+                add(service, dict(matrix=(rotation @ np.diag(mirror)).ravel(),
+                                  project_to_nearest=project), 'reflection', 'matrix', 'det')
+        for row in range(3):
+            singular = rotation.copy()
+            singular[row] = 0.0
+            for project in (False, True):
+                add(service, dict(matrix=singular.ravel(), project_to_nearest=project),
+                    'singular', 'matrix', 'det')
+        for factor in (0.0, 1e-300, 1e-3, 1e10, 1e300):
+            add(service, dict(matrix=(rotation * factor).ravel()), 'huge_tiny', 'matrix')
+        add(service, dict(matrix=(rotation * 1e-300).ravel(), project_to_nearest=True),
+            'huge_tiny', 'matrix')
+        add(service, dict(matrix=np.zeros(9), project_to_nearest=True), 'huge_tiny', 'matrix')
+        for noise in (0.002, 0.01, 0.5):
+            skewed = rotation.copy()
+            skewed[0, 1] += noise
+            add(service, dict(matrix=skewed.ravel()), 'non_orthonormal', 'matrix',
+                'orthogonality')
+    for axes in ('sxyy', 'xyzw', 'qxyz', 'xxy', 'x', 'XYz', ' xyz', 'sxyz ', 'é', 'ZZZ', '\t',
+                 'x' * 5000):
+        add('quaternion_to_euler', dict(quaternion=good, axes=axes), 'bad_axes', 'axes')
+        add('euler_to_quaternion', dict(angles=[0.1, 0.2, 0.3], axes=axes), 'bad_axes', 'axes')
+    for service, name, extra in (('compose_orientations', 'orientations', {}),
+                                 ('average_orientations', 'orientations', {}),
+                                 ('nearest_orientation', 'candidates', dict(query=good))):
+        add(service, {**extra, name: []}, 'empty_list', name, 'empty')
+        add(service, {**extra, name: oversized_quaternions()}, 'oversized_list', name,
+            str(DEFAULT_MAX_COUNT + 1), 'max_sample_count')
+    for weights in ([NAN, 1.0], [1.0, INF], [-INF, 1.0], [-1.0, 1.0], [-1e-300, 1.0],
+                    [0.0, 0.0], [0.0, -0.0], [1.0], [1.0, 1.0, 1.0]):
+        add('average_orientations', dict(orientations=[good, good], weights=weights),
+            'bad_weights', 'weights')
+    for count in (0, DEFAULT_MAX_COUNT + 1, 2 * DEFAULT_MAX_COUNT, 1_000_000, UINT32_MAX):
+        for method in ('', 'random', 'super_fibonacci'):
+            add('sample_orientations', dict(count=count, method=method), 'bad_count', 'count',
+                str(count))
+    for method in ('sobol', 'RANDOM', 'random ', 'fibonacci', 'é', 'x' * 3000):
+        add('sample_orientations', dict(count=5, method=method), 'bad_method', 'method',
+            'super_fibonacci')
+    for max_angle in (-0.1, -1e-300, 3.2, 1e300, NAN, INF, -INF):
+        add('sample_orientations', dict(count=5, max_angle=max_angle), 'bad_max_angle',
+            'max_angle')
+    add('sample_orientations', dict(count=5, method='super_fibonacci', max_angle=0.5),
+        'bad_max_angle', 'max_angle', 'super_fibonacci')
+    b = to_msg(Rotation.from_rotvec([0.0, 0.0, 1.0]).as_quat())
+    for steps in (DEFAULT_MAX_COUNT, UINT32_MAX):
+        add('interpolate_orientations', dict(a=good, b=b, steps=steps), 'bad_steps', 'steps')
+    add('interpolate_orientations', dict(a=good, b=b, steps=3, max_step_angle=0.1),
+        'bad_steps', 'steps', 'max_step_angle')
+    for max_step in (0.0, -0.5, NAN, INF, -INF):
+        add('interpolate_orientations', dict(a=good, b=b, max_step_angle=max_step),
+            'bad_steps', 'max_step_angle')
+    for max_step in (1e-6, 1e-300, 5e-324):
+        add('interpolate_orientations', dict(a=Quaternion(), b=b, max_step_angle=max_step),
+            'bad_steps', 'steps')
+    return cases
+
+
+def judge(case, response):
+    """
+    Return None if the response is right for the case, else a short reason.
+
+    Returns ``(key, digest)`` of a seeded sample in place of None when the case gives one.
+    """
+    if response is None:
+        return 'no response'
+    if 'internal error' in response.message:
+        return f'internal error: {response.message[:300]}'
+    if case.kind in ('good', 'extreme'):
+        try:
+            return case.check(response)
+        except WrongAnswer as error:
+            return f'wrong answer: {str(error)[:300]}'
+    if response.success:
+        return 'a bad request was accepted'
+    if not response.message:
+        return 'refused without a message'
+    missing = [w for w in case.words if w.lower() not in response.message.lower()]
+    if missing:
+        return f'message {response.message[:200]!r} lacks {missing}'
+    return None
+
+
+def is_failure(verdict):
+    """Return True when judge() said something other than OK (None or a digest)."""
+    return isinstance(verdict, str)
+
+
+# ------------------------------------------------------------------ the client process
+
+def percentiles(values):
+    """Return n, p50, p90, p99 and max of latencies in ms."""
+    if not len(values):
+        return dict(n=0)
+    ms = np.asarray(values) * 1e3
+    return dict(n=len(ms), p50=round(float(np.percentile(ms, 50)), 3),
+                p90=round(float(np.percentile(ms, 90)), 3),
+                p99=round(float(np.percentile(ms, 99)), 3), max=round(float(ms.max()), 3))
+
+
+def run_load(caller, rng, calls, duration, bad_fraction, seeded_fraction=0.1, timeout=10.0):
+    """Make up to `calls` checked calls within `duration` s; return the figures."""
+    deadline = time.monotonic() + duration
+    latencies, failures, digests = [], [], {}
+    by_service = dict.fromkeys(ALL_SERVICES, 0)
+    timeouts = bad = resend_answered = 0
+    lost = []
+    done = 0
+    for done in range(1, calls + 1):
+        if time.monotonic() > deadline:
+            done -= 1
+            break
+        draw = rng.random()
+        if draw < seeded_fraction:
+            case = seeded_sample_case(int(rng.integers(len(SEEDED_SAMPLES))))
+        elif draw < seeded_fraction + bad_fraction:
+            kind = BAD_KINDS[rng.integers(len(BAD_KINDS))]
+            if kind == 'oversized_list':
+                kind = 'empty_list'  # keep the traffic small per call
+            case = bad_case(rng, kind)
+            bad += 1
+        else:
+            case = good_case(rng)
+        by_service[case.service] += 1
+        start = time.perf_counter()
+        try:
+            response = caller.call(case.service, timeout_sec=timeout, **case.fields)
+        except TimeoutError as error:
+            timeouts += 1
+            failures.append(f'{case.service}: timeout {error}')
+            lost.append(case.service)
+            try:  # a failure either way; this tells whether re-sending would have helped
+                caller.call(case.service, timeout_sec=timeout, **case.fields)
+                resend_answered += 1
+            except TimeoutError:
+                pass
+            continue
+        latencies.append(time.perf_counter() - start)
+        verdict = judge(case, response)
+        if is_failure(verdict):
+            failures.append(f'{case.service} ({case.kind}): {verdict}')
+        elif verdict is not None:
+            digests.setdefault(str(verdict[0]), set()).add(verdict[1])
+    return dict(calls=done, bad=bad, timeouts=timeouts, timeout_services=lost,
+                resend_answered=resend_answered, failures=len(failures),
+                first_failures=failures[:10], latency_ms=percentiles(latencies),
+                by_service=by_service, digests={k: sorted(v) for k, v in digests.items()})
+
+
+def warm_up(caller, rng, services=ALL_SERVICES, attempts=5, timeout=2.0):
+    """
+    Make one checked call per service, re-sending a request whose answer does not come.
+
+    Returns the services whose first answer was lost. (A request sent right after a server
+    (re)started can go unanswered; see docs/RELIABILITY.md.)
+    """
+    lost = []
+    for service in services:
+        case = good_case(rng, service)
+        for attempt in range(attempts):
+            try:
+                response = caller.call(service, timeout_sec=timeout, **case.fields)
+                break
+            except TimeoutError:
+                lost.append(service)
+        else:
+            raise TimeoutError(f'{service}: no answer to {attempts} requests')
+        verdict = judge(case, response)
+        if is_failure(verdict):
+            raise WrongAnswer(f'{service}: {verdict}')
+    return lost
+
+
+def flood(node, server, count, duration):
+    """Send `count` large SampleOrientations requests, never read the answers."""
+    from quat_tools.services import SERVICE_TYPES
+    from rclpy.executors import SingleThreadedExecutor
+    client = node.create_client(SERVICE_TYPES['sample_orientations'],
+                                f'{server}/sample_orientations')
+    if not client.wait_for_service(timeout_sec=20.0):
+        print('NO SERVICE', flush=True)
+        return 3
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    futures = [client.call_async(SERVICE_TYPES['sample_orientations'].Request(
+        count=DEFAULT_MAX_COUNT, seed=i)) for i in range(count)]
+    print('SENT', flush=True)
+    deadline = time.monotonic() + duration
+    for _ in range(int(duration * 100)):  # spin (the answers arrive here) until killed
+        if time.monotonic() > deadline:
+            break
+        executor.spin_once(timeout_sec=0.01)
+    return 0 if futures else 1
+
+
+def main(argv=None):
+    """Run one client process (see the module docstring); return the exit code."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument('--server', required=True)
+    parser.add_argument('--calls', type=int, default=250)
+    parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--duration', type=float, default=120.0)
+    parser.add_argument('--bad-fraction', type=float, default=0.0)
+    parser.add_argument('--wait', type=float, default=30.0)
+    parser.add_argument('--go', action='store_true', help='wait for a line on stdin first')
+    parser.add_argument('--flood', type=int, default=0)
+    args = parser.parse_args(argv)
+    assert os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE') == 'LOCALHOST'
+    assert 'ROS_DOMAIN_ID' in os.environ, 'set ROS_DOMAIN_ID for every ROS process'
+
+    import rclpy
+    from quat_tools.client import ServiceCaller
+    rclpy.init()
+    node = rclpy.create_node(f'reliability_worker_{os.getpid()}')
+    try:
+        if args.flood:
+            return flood(node, args.server, args.flood, args.duration)
+        caller = ServiceCaller(node, server=args.server)
+        start = time.monotonic()
+        for name in ALL_SERVICES:
+            left = args.wait - (time.monotonic() - start)
+            if left <= 0 or not caller.wait_for_service(name, timeout_sec=left):
+                print(json.dumps(dict(error=f'{name} not available in {args.wait} s')),
+                      flush=True)
+                return 2
+        lost = warm_up(caller, np.random.default_rng(args.seed + 1))
+        waited = time.monotonic() - start
+        print('READY', flush=True)
+        if args.go:
+            sys.stdin.readline()
+        began = time.monotonic()
+        figures = run_load(caller, np.random.default_rng(args.seed), args.calls,
+                           args.duration, args.bad_fraction)
+        figures.update(waited_s=round(waited, 3), warmup_lost=lost,
+                       seconds=round(time.monotonic() - began, 3))
+        print(json.dumps(figures), flush=True)
+        return 0
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    sys.exit(main())
