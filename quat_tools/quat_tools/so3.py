@@ -70,6 +70,7 @@ References
 import functools
 import math
 import operator
+import reprlib
 import types
 
 import numpy as np
@@ -222,11 +223,11 @@ def _float_columns(values):
     return values
 
 
-def _float_split_norm(values):
+def _float_split_norm(values, sign=1.0):
     """Float version of :func:`_split_norm` (zero or extreme: via the array one)."""
-    result = _direct_unit(_FLOAT_OPS, values)
+    result = _direct_unit(_FLOAT_OPS, values, sign)
     if result is None:
-        unit, norm = _split_norm(np.array(values))
+        unit, norm = _split_norm(np.array(values), sign)
         return unit.tolist(), float(norm)
     return result
 
@@ -283,6 +284,7 @@ def _array_select_rows(condition, row, vectors):
 
 _FLOAT_OPS = types.SimpleNamespace(
     atan2=math.atan2, hypot=math.hypot, sqrt=math.sqrt, sin=math.sin, cos=math.cos,
+    copysign=math.copysign, tan=math.tan,
     abs=abs, max_of=max, minimum=min, maximum=max, where=_float_where, any=bool, all=bool,
     sum_squares=_float_sum_squares, scale=_float_scale, add=_float_add, subtract=_float_subtract,
     columns=_float_columns, component=operator.getitem,
@@ -290,6 +292,7 @@ _FLOAT_OPS = types.SimpleNamespace(
 
 _ARRAY_OPS = types.SimpleNamespace(
     atan2=np.arctan2, hypot=np.hypot, sqrt=np.sqrt, sin=np.sin, cos=np.cos,
+    copysign=np.copysign, tan=np.tan,
     abs=np.abs, max_of=_array_max_of, minimum=np.minimum, maximum=np.maximum, where=np.where,
     any=_array_any, all=_array_all,
     sum_squares=_array_sum_squares, scale=_array_scale, add=np.add, subtract=np.subtract,
@@ -448,12 +451,16 @@ def _hamilton(p, q):
             pw * qw - (px * qx + py * qy + pz * qz))
 
 
+# Quaternions scaled by this (times 1 / norm) give the matrix entries as plain
+# products: (sqrt(2) x)^2 = 2 x^2 and so on.
+_SQRT2 = math.sqrt(2.0)
+
+
 def _matrix_entries(x, y, z, w):
-    """Rotation matrix entries (row major) of a unit quaternion [1]_."""
-    x2, y2, z2 = x + x, y + y, z + z
-    xx, yy, zz = x * x2, y * y2, z * z2
-    xy, xz, yz = x * y2, x * z2, y * z2
-    wx, wy, wz = w * x2, w * y2, w * z2
+    """Rotation matrix entries (row major) of sqrt(2) times a unit quaternion [1]_."""
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
     return (1.0 - (yy + zz), xy - wz, xz + wy,
             xy + wz, 1.0 - (xx + zz), yz - wx,
             xz - wy, yz + wx, 1.0 - (xx + yy))
@@ -754,17 +761,43 @@ def quat_to_matrix(q):
     """
     single = _single_floats(q, 4)
     if single is not None:
-        return np.array(_matrix_entries(*_float_split_norm(single)[0])).reshape(3, 3)
-    q = _unit_quat(q, 'q', canonical=False)
-    return _blockwise(_matrix_block, q, (3, 3))
+        return np.array(_matrix_entries(*_float_split_norm(single, _SQRT2)[0])).reshape(3, 3)
+    q = _as_array(q, 'q', (4,))
+    flat = q.reshape(-1, 4)
+    out = np.empty((len(flat), 9))
+    rows = min(len(flat), _MATRIX_BLOCK_ROWS)
+    columns, entries = np.empty((4, rows)), np.empty((9, rows))
+    starts = range(0, len(flat), _MATRIX_BLOCK_ROWS)
+    if not all(_matrix_block(flat, start, out, columns, entries) for start in starts):
+        # Rare: extreme magnitudes, zeros or non-finite values somewhere.
+        flat = _unit_quat(flat, 'q', canonical=False)
+        for start in starts:
+            _matrix_block(flat, start, out, columns, entries)
+    return out.reshape(q.shape[:-1] + (3, 3))
 
 
-def _matrix_block(q):
-    """Rotation matrices (n, 3, 3) of unit quaternions (n, 4)."""
-    matrix = np.empty((len(q), 9))
-    for i, entry in enumerate(_matrix_entries(q[:, 0], q[:, 1], q[:, 2], q[:, 3])):
-        matrix[:, i] = entry
-    return matrix.reshape(-1, 3, 3)
+# Rows per block of quat_to_matrix: its component columns, temporaries and
+# entries then stay in the L2 cache.
+_MATRIX_BLOCK_ROWS = 4096
+
+
+def _matrix_block(flat, start, out, columns, entries):
+    """
+    Write the matrices of quaternions ``flat[start:start + block]`` (n, 4) to `out` (n, 9).
+
+    `columns` (4, block) and `entries` (9, block) are work space.  Returns
+    False, having written nothing, if some squared norm leaves the safe range.
+    """
+    q = flat[start:start + _MATRIX_BLOCK_ROWS]
+    n = len(q)
+    np.copyto(columns[:, :n], q.T)  # contiguous components, fast products
+    result = _direct_unit(_ARRAY_OPS, columns[:, :n].T, _SQRT2)
+    if result is None:
+        return False
+    for i, entry in enumerate(_matrix_entries(*result[0].T)):
+        entries[i, :n] = entry
+    out[start:start + n] = entries[:, :n].T
+    return True
 
 
 def _det3_entries(r00, r01, r02, r10, r11, r12, r20, r21, r22):
@@ -1004,12 +1037,20 @@ def _axis_angle_from_unit(ops, vector, w):
     return ops.select_rows(sin_half == 0.0, _X_AXIS, axis), angle
 
 
-def _quat_from_unit_axis_components(ops, axis, angle):
-    """Components [sin(angle/2) axis, cos(angle/2)] (unit axis, not canonical)."""
-    half = 0.5 * angle
-    sin_half = ops.sin(half)
-    x, y, z = ops.columns(axis)
-    return [x * sin_half, y * sin_half, z * sin_half, ops.cos(half)]
+def _axis_factor_and_w(ops, angle, norm=1.0):
+    """
+    Return ``(f, w)`` with ``[f axis, w]`` the quaternion of `angle` about `axis`.
+
+    ``f = +-sin(angle/2) / norm`` (`norm` the length of the axis) and
+    ``w = |cos(angle/2)| >= 0``: the sign is already the canonical one unless
+    ``w == 0``.  With ``t = tan(angle/4)`` (one transcendental function, much
+    faster for arrays than sin and cos): ``sin(angle/2) = 2 t / (1 + t^2)``,
+    ``cos(angle/2) = (1 - t^2) / (1 + t^2)``; ``|t| < 1e19`` for finite angles.
+    """
+    t = ops.tan(0.25 * angle)
+    t2 = t * t
+    one_plus, one_minus = 1.0 + t2, 1.0 - t2
+    return (t + t) / (one_plus * ops.copysign(norm, one_minus)), ops.abs(one_minus) / one_plus
 
 
 def quat_to_axis_angle(q):
@@ -1045,11 +1086,16 @@ def quat_to_axis_angle(q):
     return _axis_angle_from_unit(_ARRAY_OPS, unit[..., :3], unit[..., 3])
 
 
-def _quat_from_unit_axis(axis, angle):
-    """Canonical quaternions [sin(angle/2) axis, cos(angle/2)] (unit axis)."""
+def _quat_from_unit_axis(axis, angle, norm=1.0):
+    """Canonical quaternions [sin(angle/2) axis, cos(angle/2)] (unit axis, or of length `norm`)."""
     lead = np.broadcast_shapes(axis.shape[:-1], np.shape(angle))
-    return _canonicalize_unit(
-        _stack_last(_quat_from_unit_axis_components(_ARRAY_OPS, axis, angle), lead))
+    q = np.empty(lead + (4,))
+    factor, q[..., 3] = _axis_factor_and_w(_ARRAY_OPS, angle, norm)
+    for i in range(3):  # faster than one broadcast multiply (inner loops of 3)
+        np.multiply(axis[..., i], factor, out=q[..., i])
+    if (q[..., 3] == 0.0).any():
+        _canonicalize_unit(q)
+    return q
 
 
 def axis_angle_to_quat(axis, angle):
@@ -1078,11 +1124,19 @@ def axis_angle_to_quat(axis, angle):
     """
     axis_single = _single_floats(axis, 3)
     if axis_single is not None and type(angle) in (float, int) and math.isfinite(angle):
-        return np.array(_canonical_floats(
-            _quat_from_unit_axis_components(_FLOAT_OPS, _float_split_norm(axis_single)[0], angle)))
+        unit_axis = _float_split_norm(axis_single)[0]
+        factor, w = _axis_factor_and_w(_FLOAT_OPS, angle)
+        return np.array(_canonical_floats(_float_scale(unit_axis, factor) + [w]))
     axis = _as_array(axis, 'axis', (3,))
+    angle = _as_array(angle, 'angle', ())
+    norm2 = _array_sum_squares(axis)
+    if (norm2.min(initial=_SAFE_NORM2_MAX) >= _SAFE_NORM2_MIN
+            and norm2.max(initial=_SAFE_NORM2_MIN) <= _SAFE_NORM2_MAX
+            and np.isfinite(angle).all()):
+        # Common case (also validates): one pass, no normalized axes.
+        return _quat_from_unit_axis(axis, angle, np.sqrt(norm2))
     _check_finite(axis, 'axis')
-    angle = _as_angle_array(angle, 'angle')
+    _check_finite(angle, 'angle')
     zero_axis = ~(axis != 0.0).any(axis=-1)
     if zero_axis.any():
         bad = zero_axis & (angle != 0.0)
@@ -1226,7 +1280,8 @@ def _parse_axes(axes):
     """
     if not isinstance(axes, str) or axes not in EULER_AXES:
         raise ValueError(
-            f'Unknown Euler axes {axes!r}; expected one of: {", ".join(EULER_AXES)}.')
+            f'Unknown Euler axes {reprlib.repr(axes)}; expected one of: '
+            f'{", ".join(EULER_AXES)}.')
     if len(axes) == 4:
         extrinsic = axes[0] == 's'
         letters = axes[1:]
@@ -1734,6 +1789,10 @@ def slerp(q0, q1, t):
     return multiply(q0, rotvec_to_quat(steps))
 
 
+# interpolate() refuses a max_step that would need more points than this (memory bound).
+_MAX_INTERPOLATION_STEPS = 10_000_000
+
+
 def interpolate(q0, q1, n=None, max_step=None):
     """
     Return evenly spaced rotations on the shortest geodesic from q0 to q1.
@@ -1776,7 +1835,11 @@ def interpolate(q0, q1, n=None, max_step=None):
         if isinstance(max_step, bool) or not isinstance(max_step, (int, float, np.number)) \
                 or not (max_step > 0.0 and math.isfinite(max_step)):
             raise ValueError(f'Expected `max_step` to be a finite number > 0, got {max_step!r}.')
-        count = max(2, math.ceil(float(distance(start, end)) / float(max_step)) + 1)
+        steps = float(distance(start, end)) / float(max_step)
+        if steps > _MAX_INTERPOLATION_STEPS:  # also inf, for a subnormal max_step
+            raise ValueError(f'Expected `max_step` to need at most {_MAX_INTERPOLATION_STEPS} '
+                             f'steps, got {max_step!r} ({steps:.3g} steps).')
+        count = max(2, math.ceil(steps) + 1)
     path = slerp(start, end, np.linspace(0.0, 1.0, count))
     path[0] = start
     path[-1] = end

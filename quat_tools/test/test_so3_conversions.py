@@ -472,3 +472,15 @@ def test_round_trip_quat_matrix_quat():
     q = all_quats()
     back = so3.matrix_to_quat(so3.quat_to_matrix(q))
     assert_same_rotation(back, q, atol=1e-14)
+
+
+def test_axis_angle_half_turns_are_canonical_on_the_array_path():
+    axes = np.array([[0.0, 0.0, -1.0], [0.0, -2.0, 0.0], [-1.0, 0.0, 0.0], [1.0, -1.0, 0.0]])
+    angles = np.array([np.pi, -np.pi, 3 * np.pi, np.pi])
+    ours = so3.axis_angle_to_quat(axes, angles)
+    unit = axes / np.linalg.norm(axes, axis=1, keepdims=True)
+    assert_same_rotation(ours, Rotation.from_rotvec(unit * angles[:, None]).as_quat(), atol=1e-15)
+    for q in ours:  # w >= 0, and if w == 0 exactly, the first non-zero of x, y, z is positive
+        assert 0.0 <= q[3] < 1e-15
+        if q[3] == 0.0:
+            assert q[np.flatnonzero(q[:3])[0]] > 0.0

@@ -245,3 +245,9 @@ def test_import_without_rclpy():
     assert 'rclpy' not in text
     assert 'scipy' not in [line.split()[1] for line in text.splitlines()
                            if line.startswith(('import ', 'from '))]
+
+
+def test_long_bad_axes_string_is_abbreviated_in_the_message():
+    with pytest.raises(ValueError, match='Unknown Euler axes') as error:
+        so3.quat_to_euler([0.0, 0.0, 0.0, 1.0], 'q' * 5000)
+    assert len(str(error.value)) < 1000

@@ -146,3 +146,9 @@ def test_nearest():
     assert index.shape == (7,) and angle.shape == (7,) and angles.shape == (7, 500)
     with pytest.raises(ValueError, match='`candidates`'):
         so3.nearest(query, np.zeros((0, 4)))
+
+
+@pytest.mark.parametrize('max_step', [5e-324, 1e-300, 1e-8])
+def test_interpolate_refuses_a_step_too_small_for_memory(max_step):
+    with pytest.raises(ValueError, match='max_step'):
+        so3.interpolate([0.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.0], max_step=max_step)
