@@ -21,7 +21,7 @@ arrays. Timings are interleaved; the figure is time per element vs N (``scaling.
 """
 
 import numpy as np
-from scipy.spatial.transform import Rotation
+from scipy.spatial.transform import Rotation, Slerp
 
 from common import ratio, side_by_side
 from quat_tools import so3
@@ -53,6 +53,9 @@ def operations(d):
     """Return {operation: (ours, scipy)} as zero-argument callables on the inputs ``d``."""
     p, q, m, n, rng = d['p'], d['q'], d['matrix'], d['n'], d['rng']
     axis, angle, rotvec, euler = d['axis'], d['angle'], d['rotvec'], d['euler']
+    many = p.reshape(-1, 4)
+    ends = np.stack([many[0], q.reshape(-1, 4)[0]])
+    times = np.linspace(0.0, 1.0, n)
     return {
         'quat_to_matrix': (lambda: so3.quat_to_matrix(p),
                            lambda: Rotation.from_quat(p).as_matrix()),
@@ -75,8 +78,19 @@ def operations(d):
         # Not in the issue's list; same comparison with the output form of as_rotvec.
         'quat_to_rotvec': (lambda: so3.quat_to_rotvec(p),
                            lambda: Rotation.from_quat(p).as_rotvec()),
+        # The planner additions: N points on one slerp path, the mean of N rotations, the
+        # nearest of N candidates to one query.
+        'slerp': (lambda: so3.slerp(ends[0], ends[1], times),
+                  lambda: Slerp([0.0, 1.0], Rotation.from_quat(ends))(times).as_quat()),
+        'average': (lambda: so3.average(many),
+                    lambda: Rotation.from_quat(many).mean().as_quat()),
+        'nearest': (lambda: so3.nearest(ends[0], many),
+                    lambda: _scipy_nearest(ends[0], many)),
     }
 
+
+# Rows beyond the issue's list of operations: reported, but not in the targets, summary or plot.
+EXTRA_ROWS = ('quat_to_rotvec', 'slerp', 'average', 'nearest')
 
 SCIPY_NAMES = {
     'quat_to_matrix': 'from_quat().as_matrix()',
@@ -89,7 +103,17 @@ SCIPY_NAMES = {
     'euler_to_quat': "from_euler('xyz').as_quat()",
     'sample_uniform': 'Rotation.random(n).as_quat()',
     'quat_to_rotvec': 'from_quat().as_rotvec()',
+    'slerp': 'Slerp([0, 1], r)(t).as_quat()',
+    'average': 'Rotation.mean().as_quat()',
+    'nearest': 'argmin((r.inv() * rs).magnitude())',
 }
+
+
+def _scipy_nearest(query, candidates):
+    """Index, angle and all angles of the candidate nearest to ``query``, with scipy."""
+    angles = (Rotation.from_quat(query).inv() * Rotation.from_quat(candidates)).magnitude()
+    index = int(np.argmin(angles))
+    return index, angles[index], angles
 
 
 def _same_rotations(a, b):
@@ -125,6 +149,10 @@ def check_agreement():
                 problems.append(f'{name} (N={n}) differs from scipy')
         close('distance', ours['distance'], theirs['distance'], 1e-7)
         close('quat_to_euler', ours['quat_to_euler'], theirs['quat_to_euler'])
+        for name in ('slerp', 'average'):
+            if not _same_rotations(ours[name], theirs[name]):
+                problems.append(f'{name} (N={n}) differs from scipy')
+        close('nearest', ours['nearest'][2], theirs['nearest'][2], 1e-7)
     return problems
 
 
@@ -147,7 +175,8 @@ def run(quick=False, log=print):
     large = max(s for s in sizes)
     return {'sizes': sizes, 'table_sizes': tuple(s for s in TABLE_SIZES if s <= large)
             if not quick else (1, 1_000, large), 'results': results,
-            'agreement': check_agreement(), 'scipy_names': SCIPY_NAMES}
+            'agreement': check_agreement(), 'scipy_names': SCIPY_NAMES,
+            'extra_rows': EXTRA_ROWS}
 
 
 def plot(data, path):
@@ -157,7 +186,7 @@ def plot(data, path):
     import matplotlib.pyplot as plt
 
     sizes = data['sizes']
-    names = [name for name in SCIPY_NAMES if name != 'quat_to_rotvec']
+    names = [name for name in SCIPY_NAMES if name not in EXTRA_ROWS]
     fig, axes = plt.subplots(3, 3, figsize=(9.0, 7.0), sharex=True)
     for ax, name in zip(axes.flat, names):
         for side, style in (('ours', '-o'), ('scipy', '--s')):

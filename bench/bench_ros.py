@@ -33,6 +33,7 @@ from geometry_msgs.msg import PoseArray, Quaternion, Vector3
 import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from scipy.spatial.transform import Rotation
 from std_srvs.srv import SetBool
 
 import common
@@ -43,6 +44,9 @@ FLOOR = 'floor (SetBool)'
 # Same trivial server with 13 idle services more: as many services as quat_tools has.
 FLOOR14 = 'floor, 14 services'
 FLOOR_NODES = {FLOOR: 'bench_floor', FLOOR14: 'bench_floor14'}
+# The 14-service floor node also answers QuaternionToMatrix with a constant: the type's cost.
+FLOOR_TYPED = 'floor, 14 services, QuaternionToMatrix type'
+FLOORS = (FLOOR, FLOOR14, FLOOR_TYPED)
 # Services with the 1.2x-of-the-floor target; the others are reported without a target.
 TARGETED = ('quaternion_to_matrix', 'matrix_to_quaternion', 'quaternion_to_axis_angle',
             'axis_angle_to_quaternion', 'matrix_to_axis_angle', 'axis_angle_to_matrix',
@@ -94,6 +98,7 @@ def request_pools(seed=5):
             query=_quat(p), candidates=[_quat(r) for r in so3.sample_uniform(100, rng)]))
         add['sample_orientations'](t['sample_orientations'].Request(count=10, seed=3))
     pools[FLOOR] = pools[FLOOR14] = [SetBool.Request(data=bool(i % 2)) for i in range(POOL)]
+    pools[FLOOR_TYPED] = pools['quaternion_to_matrix']
     return pools
 
 
@@ -114,6 +119,9 @@ class Client:
         if key not in self.clients:
             if key in FLOOR_NODES:
                 srv_type, srv_name = SetBool, f'/{FLOOR_NODES[key]}/set_bool'
+            elif key == FLOOR_TYPED:
+                srv_type = SERVICE_TYPES['quaternion_to_matrix']
+                srv_name = f'/{FLOOR_NODES[FLOOR14]}/quaternion_to_matrix'
             elif '@' in key:  # 'service@node': a quat_tools node of another name
                 name, node = key.split('@')
                 srv_type, srv_name = SERVICE_TYPES[name], f'/{node}/{name}'
@@ -153,7 +161,7 @@ class Client:
 
 def latencies(client, pools, rounds, per_round, log=print, keys=None):
     """Interleaved rounds of ``per_round`` calls per service; return {service: [seconds]}."""
-    keys = keys or [FLOOR, FLOOR14] + list(TARGETED) + list(OTHERS)
+    keys = keys or list(FLOORS) + list(TARGETED) + list(OTHERS)
     for key in keys:  # warm up every path once
         for request in pools[key.split('@')[0]][:5]:
             client.call(key, request)
@@ -165,7 +173,7 @@ def latencies(client, pools, rounds, per_round, log=print, keys=None):
             pool = pools[key.split('@')[0]]
             for i in range(per_round):
                 response, seconds = client.call(key, pool[i % len(pool)])
-                if not response.success and key not in FLOOR_NODES:
+                if not response.success and key not in FLOORS:
                     failures[key] = response.message
                 result[key].append(seconds)
         if (round_ + 1) % 10 == 0 or round_ + 1 == rounds:
@@ -287,6 +295,32 @@ def sampling(client, node_pid, counts, repeats, log=print):
     return out
 
 
+def large_lists(client, count=100_000, repeats=3, log=print):
+    """Round trips of the list services with ``count`` orientations, checked against scipy."""
+    quats = Rotation.random(count, random_state=3).as_quat()
+    msgs = [_quat(q) for q in quats]
+    query = Rotation.random(random_state=4)
+    requests = {
+        'nearest_orientation': SERVICE_TYPES['nearest_orientation'].Request(
+            query=_quat(query.as_quat()), candidates=msgs),
+        'compose_orientations': SERVICE_TYPES['compose_orientations'].Request(orientations=msgs),
+        'average_orientations': SERVICE_TYPES['average_orientations'].Request(orientations=msgs),
+    }
+    expected_index = int(np.argmin((query.inv() * Rotation.from_quat(quats)).magnitude()))
+    out = {}
+    for name, request in requests.items():
+        times = []
+        for _ in range(repeats):
+            response, seconds = client.call(name, request, timeout=60.0)
+            assert response.success, response.message
+            times.append(seconds)
+        if name == 'nearest_orientation':
+            assert response.index == expected_index
+        out[name] = times
+        log(f'  {name} with {count:,} orientations: median {statistics.median(times):.3f} s')
+    return out
+
+
 def handler_costs(pools, calls=500):
     """
     Time each service callback of an in-process QuatToolsNode (no DDS): node-side cost.
@@ -332,10 +366,10 @@ def run(quick=False, log=print):
     results = {'handler': handler_costs(request_pools(), 200 if quick else 500)}
     log('  in-process handler costs: done')
     with common.quat_tools_node() as node, common.floor_node() as floor, common.floor_node(
-            '--name', FLOOR_NODES[FLOOR14], '--extra-services', '13'):
+            '--name', FLOOR_NODES[FLOOR14], '--extra-services', '13', '--typed'):
         client = Client()
         try:
-            client.wait([FLOOR, FLOOR14] + list(TARGETED) + list(OTHERS))
+            client.wait(list(FLOORS) + list(TARGETED) + list(OTHERS))
             log(f'  nodes up (quat_tools pid {node.pid}, floor pid {floor.pid})')
             results['late_subscriber'] = late_subscriber(client)
             results['rss_idle'] = common.rss_bytes(node.pid)
@@ -343,6 +377,7 @@ def run(quick=False, log=print):
             results['latency'], results['failures'] = latencies(
                 client, pools, rounds, per_round, log)
             results['sampling'] = sampling(client, node.pid, counts, repeats, log)
+            results['large_lists'] = large_lists(client, repeats=2 if quick else 3, log=log)
             tp = {}
             for round_ in range(2):
                 for key in (FLOOR, 'quaternion_to_matrix', 'orientation_distance'):

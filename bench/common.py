@@ -25,11 +25,8 @@ from importlib import metadata
 import os
 from pathlib import Path
 import platform
-import signal
 import statistics
-import subprocess
 import sys
-import tempfile
 import time
 
 BENCH_DIR = Path(__file__).resolve().parent
@@ -39,75 +36,33 @@ SOURCE_TREE = REPO_ROOT / 'quat_tools'
 if str(SOURCE_TREE) not in sys.path:
     # The source tree first: benchmark what is checked out, also without a rebuild.
     sys.path.insert(0, str(SOURCE_TREE))
+# The child-process harness of the tests starts the nodes here too.
+sys.path.insert(0, str(SOURCE_TREE / 'test'))
+from node_harness import ChildProcess, NodeProcess  # noqa: E402
 
 
 def ros_env(**extra):
-    """Return the environment of a ROS child process: localhost discovery, this run's domain."""
-    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
-    if 'ROS_DOMAIN_ID' not in env:
+    """Return the environment of a ROS child process: the source tree first on PYTHONPATH."""
+    if 'ROS_DOMAIN_ID' not in os.environ:
         raise RuntimeError('set ROS_DOMAIN_ID for the benchmarks (make bench does)')
-    path = [str(SOURCE_TREE)] + [p for p in env.get('PYTHONPATH', '').split(os.pathsep) if p]
-    env['PYTHONPATH'] = os.pathsep.join(path)
-    env.update(extra)
-    return env
+    path = [str(SOURCE_TREE)] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep)
+                                 if p]
+    return dict(os.environ, PYTHONPATH=os.pathsep.join(path), **extra)
 
 
-class Child:
-    """A child process (a ROS node) with its output in a temporary file; stop() ends it."""
-
-    def __init__(self, argv, env=None):
-        """Start ``argv`` with :func:`ros_env` unless ``env`` is given."""
-        self._log = tempfile.TemporaryFile(mode='w+')
-        self.process = subprocess.Popen(
-            argv, env=env or ros_env(), stdout=self._log, stderr=subprocess.STDOUT)
-
-    @property
-    def pid(self):
-        """Return the process id."""
-        return self.process.pid
-
-    def alive(self):
-        """Return True while the process runs."""
-        return self.process.poll() is None
-
-    def output(self):
-        """Return everything the process printed so far."""
-        self._log.flush()
-        self._log.seek(0)
-        return self._log.read()
-
-    def stop(self, timeout=5.0):
-        """SIGINT, wait up to ``timeout`` s, then SIGKILL; return the exit code."""
-        if self.alive():
-            self.process.send_signal(signal.SIGINT)
-            try:
-                self.process.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-        self._log.close()
-        return self.process.returncode
-
-    def __enter__(self):
-        """Return self."""
-        return self
-
-    def __exit__(self, *exc):
-        """Stop the process."""
-        self.stop()
+def child_process(argv, env=None):
+    """Start a ROS child process (localhost discovery, this run's domain, the source tree)."""
+    return ChildProcess(argv, env or ros_env())
 
 
 def quat_tools_node(*ros_args):
     """Start the installed quat_tools node with its default config."""
-    from ament_index_python.packages import get_package_prefix, get_package_share_directory
-    executable = Path(get_package_prefix('quat_tools')) / 'lib' / 'quat_tools' / 'quat_tools_node'
-    config = Path(get_package_share_directory('quat_tools')) / 'config' / 'quat_tools.yaml'
-    return Child([str(executable), '--ros-args', '--params-file', str(config), *ros_args])
+    return NodeProcess(*ros_args, env=ros_env())
 
 
 def floor_node(*args):
     """Start the trivial SetBool server of :mod:`floor_node` (the rclpy floor)."""
-    return Child([sys.executable, str(BENCH_DIR / 'floor_node.py'), *args])
+    return child_process([sys.executable, str(BENCH_DIR / 'floor_node.py'), *args])
 
 
 def rss_bytes(pid):

@@ -21,15 +21,15 @@ round trips is what quat_tools itself costs. The service is ``/<name>/set_bool``
 
 Options (to find where a difference comes from): ``--name NAME`` (default bench_floor),
 ``--extra-services N`` adds N idle SetBool services (the quat_tools node has 14 services, and
-rclpy's executor rebuilds its wait set from every entity on every wake-up).
+rclpy's executor rebuilds its wait set from every entity on every wake-up); ``--typed`` also
+serves ``~/quaternion_to_matrix`` with the quat_tools type and a constant answer, to show what
+the message type alone costs over SetBool.
 """
 
 import argparse
 import sys
 
-import rclpy
-import rclpy.executors
-from rclpy.executors import ExternalShutdownException
+from quat_tools.node import spin_node
 import rclpy.utilities
 from rclpy.node import Node
 from std_srvs.srv import SetBool
@@ -41,11 +41,20 @@ SERVICE = f'/{NODE_NAME}/set_bool'
 class FloorNode(Node):
     """Answer SetBool with ``success = data``."""
 
-    def __init__(self, name=NODE_NAME, extra_services=0):
+    def __init__(self, name=NODE_NAME, extra_services=0, typed=False):
         super().__init__(name)
         self.create_service(SetBool, '~/set_bool', self._set_bool)
         for i in range(extra_services):
             self.create_service(SetBool, f'~/idle_{i}', self._set_bool)
+        if typed:
+            from quat_tools_interfaces.srv import QuaternionToMatrix
+            self.create_service(QuaternionToMatrix, '~/quaternion_to_matrix', self._constant)
+
+    @staticmethod
+    def _constant(request, response):
+        response.matrix[0] = response.matrix[4] = response.matrix[8] = 1.0
+        response.success = True
+        return response
 
     @staticmethod
     def _set_bool(request, response):
@@ -58,20 +67,9 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--name', default=NODE_NAME)
     parser.add_argument('--extra-services', type=int, default=0)
+    parser.add_argument('--typed', action='store_true')
     args = parser.parse_args(rclpy.utilities.remove_ros_args(argv or sys.argv)[1:])
-    rclpy.init()
-    node = None
-    try:
-        node = FloorNode(args.name, args.extra_services)
-        executor = rclpy.executors.SingleThreadedExecutor()
-        executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin_node(lambda: FloorNode(args.name, args.extra_services, args.typed))
 
 
 if __name__ == '__main__':

@@ -71,10 +71,12 @@ def library_section(data, quick):
             cells += [fmt_time(r['ours'].best), f"{r['ratio']:.2f} ({r['paired_ratio']:.2f})"]
             if n in (1, large) and r['ratio'] > 1.0:
                 met = False
-                misses.append((name, n, r['ratio']))
-        extra = ' (extra row)' if name == 'quat_to_rotvec' else ''
+                if name not in data['extra_rows']:
+                    misses.append((name, n, r['ratio']))
+        extra = ' (extra row)' if name in data['extra_rows'] else ''
+        verdict = '(no target)' if extra else ('yes' if met else '**no**')
         lines.append(f'| `{name}`{extra} | `{scipy_name}` | ' + ' | '.join(cells)
-                     + f" | {'yes' if met else '**no**'} |")
+                     + f' | {verdict} |')
     floors = data.get('numpy_floors', {})
     if floors:
         lines += ['', 'numpy-only lower bounds (less work than any correct implementation, '
@@ -131,7 +133,7 @@ def poses_section(data):
 
 def ros_section(data, poses):
     """Markdown of parts 2 and 3 (DDS)."""
-    from bench_ros import FLOOR, FLOOR14, OTHERS, TARGETED
+    from bench_ros import FLOOR, FLOOR14, FLOOR_TYPED, FLOORS, OTHERS, TARGETED
     lat = data['latency']
     floor_p50 = statistics.median(lat[FLOOR])
     lines = ['## 2. Service round trip vs the rclpy floor', '',
@@ -139,7 +141,9 @@ def ros_section(data, poses):
              f'executor; {len(lat[FLOOR])} calls per service in interleaved rounds of 20. '
              f'The floor is a trivial `std_srvs/SetBool` server in its own process; '
              f'"{FLOOR14}" is the same with 13 idle services more (quat_tools has 14), to '
-             'show what the entity count alone costs. Target: p50 <= 1.2x the floor for '
+             f'show what the entity count alone costs; "{FLOOR_TYPED}" is a constant answer '
+             'of the QuaternionToMatrix type from that node (the cost of the message type '
+             'over SetBool). Target: p50 <= 1.2x the floor for '
              'every conversion/compose/distance service.', '',
              'The "handler" column is the node-side callback alone, timed in process without '
              'DDS (best of 3 x 500 calls), next to the p50 excess over the floor.', '',
@@ -147,7 +151,7 @@ def ros_section(data, poses):
              '|---|---|---|---|---|---|---|']
     misses = []
     handler = data.get('handler', {})
-    for key in [FLOOR, FLOOR14] + list(TARGETED) + list(OTHERS):
+    for key in list(FLOORS) + list(TARGETED) + list(OTHERS):
         values = lat[key]
         p50 = statistics.median(values)
         r = p50 / floor_p50
@@ -182,6 +186,17 @@ def ros_section(data, poses):
         lines.append(f'| {count:,} | {fmt_time(statistics.median(times))} | '
                      f'{fmt_time(min(times))} | {len(times)} | {_mb(row["rss_before"])} | '
                      f'{_mb(row["rss_hwm"])} | {target} |')
+    lists = data.get('large_lists')
+    if lists and 100_000 in sampling:
+        base = statistics.median(sampling[100_000]['times'])
+        lines += ['', 'The list services with 100 000 orientations in the request (each answer '
+                  'checked; nearest against a scipy brute force), next to SampleOrientations '
+                  'with 100 000 in the answer (about the same bytes on the wire):', '',
+                  '| service | round trip median | ratio to sample_orientations 100 000 |',
+                  '|---|---|---|']
+        for name, times in lists.items():
+            median = statistics.median(times)
+            lines.append(f'| {name} | {fmt_time(median)} | {median / base:.2f} |')
     if poses and 100_000 in sampling:
         row = poses['rows'][100_000]
         parts = {'build PoseArray (node)': row['quats_to_pose_array'].best,
@@ -330,7 +345,7 @@ def main():
     if library:
         big = library['table_sizes'][-1]
         ratios = {name: library['results'][(name, big)]['ratio']
-                  for name in library['scipy_names'] if name != 'quat_to_rotvec'}
+                  for name in library['scipy_names'] if name not in library['extra_rows']}
         small = {name: library['results'][(name, 1)]['ratio'] for name in ratios}
         head += [f'Scaling: at N = 1 every op is {min(small.values()):.2f}-'
                  f'{max(small.values()):.2f}x scipy\'s time (per-call overhead); at '
@@ -376,28 +391,30 @@ def causes(library, ros, poses):
                 f'{sample["paired_ratio"]:.2f}x): both sides draw the same 4 n normals; the rest '
                 'is one normalization pass, so the two are equal within the noise.')
     if ros:
-        from bench_ros import FLOOR, FLOOR14, TARGETED
+        from bench_ros import FLOOR, FLOOR14, FLOOR_TYPED, TARGETED
         lat = ros['latency']
         floor = statistics.median(lat[FLOOR])
         floor14 = statistics.median(lat[FLOOR14])
+        typed = statistics.median(lat[FLOOR_TYPED])
         handler = ros.get('handler', {})
         excess = {k: statistics.median(lat[k]) - floor for k in TARGETED}
         text = (f'Service round trips: the floor with 14 services has p50 {floor14 / floor:.2f}x '
                 'the floor with one (rclpy rebuilds its wait set from every entity on each '
-                'wake-up, so the entity count alone costs that much). ')
+                'wake-up, so the entity count alone costs that much), and a constant answer of '
+                f'the QuaternionToMatrix type from that node {typed / floor:.2f}x (rclpy '
+                'converts the nested request and response messages in Python on both sides: '
+                'the type alone costs that). ')
         if handler:
-            text += (f'The node-side handlers take {fmt_time(min(handler[k] for k in TARGETED))}'
+            text += (f'On top of that come the node-side handlers, '
+                     f'{fmt_time(min(handler[k] for k in TARGETED))}'
                      f' .. {fmt_time(max(handler[k] for k in TARGETED))} in process (floor '
-                     f'callback {fmt_time(handler[FLOOR])}), against p50 excesses of '
-                     f'{fmt_time(min(excess.values()))} .. {fmt_time(max(excess.values()))}. '
-                     'The slowest handlers spend most of their time in validation: '
-                     '`so3.normalize(q, return_norm=True)` in `QuatToolsNode._quaternions` '
-                     'always takes the general array path, and `so3.matrix_to_quat(..., '
-                     'return_error=True)` skips its 3x3 fast path. Even the cheapest handlers '
-                     '(about 10 us) leave an excess above the 14-service floor: per-request '
-                     'work outside the handler (larger request/response types with nested '
-                     'messages and a string, converted by rclpy in Python on both sides) that '
-                     'this benchmark does not break down further.')
+                     f'callback {fmt_time(handler[FLOOR])}), against p50 excesses over the '
+                     f'floor of {fmt_time(min(excess.values()))} .. '
+                     f'{fmt_time(max(excess.values()))}. With 14 services and these message '
+                     'types a do-nothing handler already sits near the 1.2x line, so 1.2x is '
+                     'out of reach for a Python node on rclpy 7.1; the handlers themselves were '
+                     'cut from 30-90 us to about 10 us (float fast paths for single '
+                     'quaternions and matrices in so3, plain-float checks in the node).')
         out.append(text)
         row = ros['sampling'].get(100_000)
         if row and poses:

@@ -405,12 +405,12 @@ class QuatToolsNode(Node):
         return ', '.join(f'{k}={v!r}' for k, v in vars(self.settings).items())
 
 
-def main(args=None):
-    """Run the node until Ctrl-C, SIGTERM or an external shutdown."""
+def spin_node(make_node, args=None):
+    """Create the node ``make_node()`` and spin it until Ctrl-C, SIGTERM or external shutdown."""
     rclpy.init(args=args)
     node = None
     try:
-        node = QuatToolsNode()
+        node = make_node()
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -418,6 +418,11 @@ def main(args=None):
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+
+
+def main(args=None):
+    """Run the quat_tools node (``ros2 run quat_tools quat_tools_node``)."""
+    spin_node(QuatToolsNode, args)
 
 
 if __name__ == '__main__':

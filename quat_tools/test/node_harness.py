@@ -33,32 +33,34 @@ def default_params_file():
     return str(Path(get_package_share_directory('quat_tools')) / 'config' / 'quat_tools.yaml')
 
 
-class NodeProcess:
-    """The node in a child process on this run's ROS_DOMAIN_ID, discovery on localhost only."""
+def ros_child_env(env=None):
+    """Return the environment of a ROS child process: localhost discovery, this run's domain."""
+    env = dict(os.environ if env is None else env, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+               PYTHONUNBUFFERED='1')
+    assert 'ROS_DOMAIN_ID' in env, 'set ROS_DOMAIN_ID for every ROS process'
+    return env
 
-    def __init__(self, *ros_args, name=None):
-        """Start the node; ``ros_args`` are extra ``--ros-args`` items (e.g. '-p', 'seed:=3')."""
-        env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
-                   PYTHONUNBUFFERED='1')
-        assert 'ROS_DOMAIN_ID' in env, 'set ROS_DOMAIN_ID for every ROS process'
-        args = ['--ros-args', '--params-file', default_params_file(), *ros_args]
-        if name is not None:
-            args += ['-r', f'__node:={name}']
+
+class ChildProcess:
+    """A ROS child process with its output in a temporary file; ``stop()`` ends it."""
+
+    def __init__(self, argv, env=None):
+        """Start ``argv`` with :func:`ros_child_env` applied to ``env`` (default os.environ)."""
         self._log = tempfile.TemporaryFile(mode='w+')
         self.process = subprocess.Popen(
-            [node_executable(), *args], env=env, stdout=self._log, stderr=subprocess.STDOUT)
+            argv, env=ros_child_env(env), stdout=self._log, stderr=subprocess.STDOUT)
 
     @property
     def pid(self):
-        """Return the process id of the node."""
+        """Return the process id."""
         return self.process.pid
 
     def alive(self):
-        """Return True while the node process runs."""
+        """Return True while the process runs."""
         return self.process.poll() is None
 
     def output(self):
-        """Return everything the node printed so far."""
+        """Return everything the process printed so far."""
         self._log.flush()
         self._log.seek(0)
         return self._log.read()
@@ -73,3 +75,22 @@ class NodeProcess:
                 self.process.kill()
                 self.process.wait()
         return self.process.returncode
+
+    def __enter__(self):
+        """Return self."""
+        return self
+
+    def __exit__(self, *exc):
+        """Stop the process."""
+        self.stop()
+
+
+class NodeProcess(ChildProcess):
+    """The installed quat_tools node on this run's ROS_DOMAIN_ID, discovery on localhost only."""
+
+    def __init__(self, *ros_args, name=None, env=None):
+        """Start the node; ``ros_args`` are extra ``--ros-args`` items (e.g. '-p', 'seed:=3')."""
+        args = ['--ros-args', '--params-file', default_params_file(), *ros_args]
+        if name is not None:
+            args += ['-r', f'__node:={name}']
+        super().__init__([node_executable(), *args], env)
