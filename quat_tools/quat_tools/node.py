@@ -130,7 +130,7 @@ class QuatToolsNode(Node):
             self.create_service(
                 srv_type, '~/' + name, self._serve(name, srv_type, getattr(self, '_' + name)))
 
-        self._publish_samples(self._configured_samples())
+        self._publish_configured_samples()
         self._restart_timer()
         self.get_logger().info(
             f'offering {len(SERVICE_TYPES)} services under {self.get_fully_qualified_name()}/'
@@ -364,11 +364,10 @@ class QuatToolsNode(Node):
         return messages.quats_to_pose_array(
             quats, self.settings.frame_id, self.get_clock().now().to_msg())
 
-    def _configured_samples(self):
+    def _publish_configured_samples(self):
+        """Publish a fresh draw of sample_count orientations from the node's own stream."""
         settings = self.settings
-        return self._sample(settings.sample_count, settings.sampling_method, self._rng)
-
-    def _publish_samples(self, quats):
+        quats = self._sample(settings.sample_count, settings.sampling_method, self._rng)
         self._samples_publisher.publish(self._pose_array(quats))
 
     def _restart_timer(self):
@@ -377,8 +376,7 @@ class QuatToolsNode(Node):
             self._publish_timer = None
         if self.settings.publish_period > 0.0:
             self._publish_timer = self.create_timer(
-                self.settings.publish_period,
-                lambda: self._publish_samples(self._configured_samples()))
+                self.settings.publish_period, self._publish_configured_samples)
 
     # ---------------------------------------------------------------- parameters
 
