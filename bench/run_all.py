@@ -373,23 +373,24 @@ def causes(library, ros, poses):
         for key, row in floors.items():
             name = key.split()[0]
             text = (f'`{name}` at N = {row["n"]:,}: ours {row["ours_ratio"]:.2f}x scipy; a '
-                    f'numpy-only lower bound ({row["what"]}) is {row["floor_ratio"]:.2f}x scipy. '
-                    'Every numpy elementwise operation is one pass over memory (quat_to_matrix '
-                    'makes about 20 with normalization, axis_angle_to_quat about 12 with '
-                    'validation and the canonical sign); scipy makes one fused Cython loop. ')
-            if row['floor_ratio'] > 1.0:
-                text += 'So ratio <= 1.0 is not reachable with numpy only. '
+                    f'numpy-only lower bound ({row["what"]}, over the whole array) is '
+                    f'{row["floor_ratio"]:.2f}x scipy. Every numpy elementwise operation is '
+                    'one pass over memory where scipy makes one fused Cython loop; ')
+            if row['ours_ratio'] <= 1.0:
+                text += ('working in cache-sized blocks of rows (as `so3.quat_to_matrix` does) '
+                         'beats even that bound, so the target is met. ')
             else:
-                text += ('The gap to the bound is validation and canonical-sign passes that '
-                         'can be folded together (suggested so3 change in bench/README.md). ')
+                text += ('the fast path still makes its passes (norm, tan(angle/4) formula, '
+                         'output columns) over the whole array; running it in cache-sized '
+                         'blocks as `quat_to_matrix` does is the next step. ')
             out.append(text)
-        big = library['table_sizes'][-1]
-        sample = library['results'].get(('sample_uniform', big))
-        if sample:
+        small = library['results'].get(('sample_uniform', 1))
+        if small and small['ratio'] > 1.0:
             out.append(
-                f'`sample_uniform` at N = {big:,}: {sample["ratio"]:.2f}x (paired median '
-                f'{sample["paired_ratio"]:.2f}x): both sides draw the same 4 n normals; the rest '
-                'is one normalization pass, so the two are equal within the noise.')
+                f'`sample_uniform` at N = 1: {small["ratio"]:.2f}x (paired median '
+                f'{small["paired_ratio"]:.2f}x): both sides draw 4 normals from the same '
+                'Generator; ours then runs the general normalization and canonical-sign path on '
+                'a (1, 4) array, a few microseconds of numpy overhead: equal within the noise.')
     if ros:
         from bench_ros import FLOOR, FLOOR14, FLOOR_TYPED, TARGETED
         lat = ros['latency']
