@@ -372,13 +372,18 @@ def causes(library, ros, poses):
         floors = library.get('numpy_floors', {})
         for key, row in floors.items():
             name = key.split()[0]
-            text = (f'`{name}` at N = {row["n"]:,}: ours {row["ours_ratio"]:.2f}x scipy; a '
-                    f'numpy-only lower bound ({row["what"]}, over the whole array) is '
+            table = library['results'][(name, row['n'])]['ratio']
+            if table <= 1.0:
+                continue
+            text = (f'`{name}` at N = {row["n"]:,}: {table:.2f}x scipy in the table, '
+                    f'{row["ours_ratio"]:.2f}x in the repeated side-by-side timing next to a '
+                    f'numpy-only lower bound ({row["what"]}, over the whole array), which is '
                     f'{row["floor_ratio"]:.2f}x scipy. Every numpy elementwise operation is '
                     'one pass over memory where scipy makes one fused Cython loop; ')
             if row['ours_ratio'] <= 1.0:
                 text += ('working in cache-sized blocks of rows (as `so3.quat_to_matrix` does) '
-                         'beats even that bound, so the target is met. ')
+                         'beats even that bound, and the two timings straddle 1.0: the miss is '
+                         "within this machine's noise. ")
             else:
                 text += ('the fast path still makes its passes (norm, tan(angle/4) formula, '
                          'output columns) over the whole array; running it in cache-sized '
