@@ -25,11 +25,14 @@ output quaternions unit with w >= 0, output angles in [0, pi].
 from dataclasses import dataclass
 import math
 import reprlib
+import signal
+import threading
 
 import numpy as np
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from geometry_msgs.msg import PoseArray
 from rcl_interfaces.msg import (
     FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult)
@@ -39,6 +42,8 @@ from quat_tools.services import SAMPLES_QOS, SAMPLES_TOPIC, SERVICE_TYPES
 
 SAMPLING_METHODS = ('random', 'super_fibonacci')
 MAX_SAMPLE_COUNT_LIMIT = 1_000_000
+# Longest time the spin loop blocks before it checks for a stop signal (seconds).
+STOP_CHECK_PERIOD = 0.1
 # Quaternions shorter than this are refused as zero: their direction is noise, not intent.
 ZERO_NORM = 1e-12
 
@@ -404,15 +409,29 @@ class QuatToolsNode(Node):
 
 
 def spin_node(make_node, args=None):
-    """Create the node ``make_node()`` and spin it until Ctrl-C, SIGTERM or external shutdown."""
-    rclpy.init(args=args)
+    """
+    Create the node ``make_node()`` and spin it until SIGINT, SIGTERM or external shutdown.
+
+    The signals set a flag that the spin loop checks at least every ``STOP_CHECK_PERIOD`` s:
+    rclpy 7.1's own SIGTERM handling was seen to miss a signal now and then (the process kept
+    spinning), so the node installs plain Python handlers instead and never blocks without a
+    timeout. Exit code 0 either way.
+    """
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+    for stop_signal in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(stop_signal, lambda *_: stop.set())
     node = None
+    executor = SingleThreadedExecutor()
     try:
         node = make_node()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
+        executor.add_node(node)
+        while not stop.is_set() and rclpy.ok():
+            executor.spin_once(timeout_sec=STOP_CHECK_PERIOD)
+    except ExternalShutdownException:
         pass
     finally:
+        executor.shutdown()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
