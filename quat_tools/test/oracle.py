@@ -88,3 +88,11 @@ def assert_same_rotation(q_ours, q_expected, atol=1e-9):
 def rotation_angle(q):
     """Return the rotation angle of q in [0, pi] (scipy)."""
     return Rotation.from_quat(q).magnitude()
+
+
+def assert_refused(response, words):
+    """Check a bad request's answer: success false, a message with every word, no crash."""
+    assert not response.success
+    for word in words:
+        assert word.lower() in response.message.lower(), (word, response.message)
+    assert 'internal error' not in response.message

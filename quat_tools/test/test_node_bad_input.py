@@ -18,7 +18,7 @@ import math
 
 from geometry_msgs.msg import Quaternion, Vector3
 import numpy as np
-from oracle import to_msg
+from oracle import assert_refused, to_msg
 import pytest
 
 NAN, INF = math.nan, math.inf
@@ -73,11 +73,7 @@ BAD_REQUESTS = [
 @pytest.mark.parametrize('service,fields,words', BAD_REQUESTS,
                          ids=[f'{s}-{i}' for i, (s, _, _) in enumerate(BAD_REQUESTS)])
 def test_bad_request_is_refused_with_a_reason(caller, service, fields, words):
-    response = caller.call(service, **fields)
-    assert not response.success
-    for word in words:
-        assert word.lower() in response.message.lower(), (word, response.message)
-    assert 'internal error' not in response.message
+    assert_refused(caller.call(service, **fields), words)
     # the node keeps serving
     good = caller.call('quaternion_to_matrix', quaternion=GOOD_QUAT)
     assert good.success and np.isfinite(good.matrix).all()

@@ -19,8 +19,8 @@ import math
 from geometry_msgs.msg import Quaternion
 import numpy as np
 from oracle import (
-    assert_canonical_unit, assert_same_rotation, from_msg, hard_quaternions, random_quaternions,
-    to_msg)
+    assert_canonical_unit, assert_refused, assert_same_rotation, from_msg, hard_quaternions,
+    random_quaternions, to_msg)
 import pytest
 from scipy.spatial.transform import Rotation, Slerp
 
@@ -141,9 +141,5 @@ BAD_PLANNING_REQUESTS = [
 @pytest.mark.parametrize('service,fields,words', BAD_PLANNING_REQUESTS,
                          ids=[f'{s}-{i}' for i, (s, _, _) in enumerate(BAD_PLANNING_REQUESTS)])
 def test_bad_planning_request_is_refused(caller, service, fields, words):
-    response = caller.call(service, **fields)
-    assert not response.success
-    for word in words:
-        assert word.lower() in response.message.lower(), (word, response.message)
-    assert 'internal error' not in response.message
+    assert_refused(caller.call(service, **fields), words)
     assert caller.call('average_orientations', orientations=[GOOD]).success
