@@ -472,14 +472,20 @@ def _matrix_entries(x, y, z, w):
 _BLOCK_ROWS = 16384
 
 
-def _blockwise(kernel, a, out_tail):
-    """Return ``kernel(a)`` for ``a`` of shape (..., k), evaluated by row blocks."""
+def _blockwise(kernel, a, out_tail, *more):
+    """
+    Return ``kernel(a, *more)`` for ``a`` of shape (..., k), evaluated by row blocks.
+
+    Each array of `more` has the leading shape of `a` (its own trailing shape, if any, follows).
+    """
     flat = a.reshape(-1, a.shape[-1])
+    more = [m.reshape((len(flat),) + m.shape[a.ndim - 1:]) for m in more]
     if len(flat) <= _BLOCK_ROWS:
-        return kernel(flat).reshape(a.shape[:-1] + out_tail)
+        return kernel(flat, *more).reshape(a.shape[:-1] + out_tail)
     out = np.empty((len(flat),) + out_tail)
     for start in range(0, len(flat), _BLOCK_ROWS):
-        out[start:start + _BLOCK_ROWS] = kernel(flat[start:start + _BLOCK_ROWS])
+        rows = slice(start, start + _BLOCK_ROWS)
+        out[rows] = kernel(flat[rows], *[m[rows] for m in more])
     return out.reshape(a.shape[:-1] + out_tail)
 
 
@@ -1130,31 +1136,35 @@ def axis_angle_to_quat(axis, angle):
     axis = _as_array(axis, 'axis', (3,))
     angle = _as_array(angle, 'angle', ())
     norm2 = _array_sum_squares(axis)
-    if (norm2.min(initial=_SAFE_NORM2_MAX) >= _SAFE_NORM2_MIN
+    # Common case (this also validates): every axis norm in the safe range, finite angles.
+    safe = (norm2.min(initial=_SAFE_NORM2_MAX) >= _SAFE_NORM2_MIN
             and norm2.max(initial=_SAFE_NORM2_MIN) <= _SAFE_NORM2_MAX
-            and np.isfinite(angle).all()):
-        # Common case (also validates): one pass, no normalized axes.
-        return _quat_from_unit_axis(axis, angle, np.sqrt(norm2))
-    _check_finite(axis, 'axis')
-    _check_finite(angle, 'angle')
-    zero_axis = ~(axis != 0.0).any(axis=-1)
-    if zero_axis.any():
-        bad = zero_axis & (angle != 0.0)
-        if bad.any():
-            raise ValueError(
-                'Expected `axis` to be non-zero where `angle` is non-zero, got a zero axis'
-                f'{_where_text(bad)}.')
+            and np.isfinite(angle).all())
+    if not safe:
+        _check_finite(axis, 'axis')
+        _check_finite(angle, 'angle')
+        zero_axis = ~(axis != 0.0).any(axis=-1)
+        if zero_axis.any():
+            bad = zero_axis & (angle != 0.0)
+            if bad.any():
+                raise ValueError(
+                    'Expected `axis` to be non-zero where `angle` is non-zero, got a zero axis'
+                    f'{_where_text(bad)}.')
     lead = np.broadcast_shapes(axis.shape[:-1], angle.shape)
-    axis_and_angle = np.empty(lead + (4,))
-    axis_and_angle[..., :3] = axis
-    axis_and_angle[..., 3] = angle
-    return _blockwise(_axis_angle_block, axis_and_angle, (4,))
+    kernel = _axis_angle_block_safe if safe else _axis_angle_block
+    return _blockwise(kernel, np.broadcast_to(axis, lead + (3,)), (4,),
+                      np.broadcast_to(angle, lead))
 
 
-def _axis_angle_block(axis_and_angle):
-    """Quaternions (n, 4) of axes (not unit, zero only for zero angles) and angles."""
-    unit, _ = _split_norm(axis_and_angle[:, :3])
-    return _quat_from_unit_axis(unit, axis_and_angle[:, 3])
+def _axis_angle_block_safe(axis, angle):
+    """Quaternions (n, 4) of axes (n, 3) with norms in the safe range and finite angles (n,)."""
+    return _quat_from_unit_axis(axis, angle, np.sqrt(_array_sum_squares(axis)))
+
+
+def _axis_angle_block(axis, angle):
+    """Quaternions (n, 4) of axes (n, 3) (not unit, zero only for zero angles) and angles."""
+    unit, _ = _split_norm(axis)
+    return _quat_from_unit_axis(unit, angle)
 
 
 def matrix_to_axis_angle(R, tolerance=1e-3, project=False):
