@@ -1151,14 +1151,21 @@ def axis_angle_to_quat(axis, angle):
                     'Expected `axis` to be non-zero where `angle` is non-zero, got a zero axis'
                     f'{_where_text(bad)}.')
     lead = np.broadcast_shapes(axis.shape[:-1], angle.shape)
-    kernel = _axis_angle_block_safe if safe else _axis_angle_block
-    return _blockwise(kernel, np.broadcast_to(axis, lead + (3,)), (4,),
-                      np.broadcast_to(angle, lead))
+    axis, angle, norm2 = (_broadcast_view(axis, lead + (3,)), _broadcast_view(angle, lead),
+                          _broadcast_view(norm2, lead))
+    if safe:
+        return _blockwise(_axis_angle_block_safe, axis, (4,), angle, norm2)
+    return _blockwise(_axis_angle_block, axis, (4,), angle)
 
 
-def _axis_angle_block_safe(axis, angle):
-    """Quaternions (n, 4) of axes (n, 3) with norms in the safe range and finite angles (n,)."""
-    return _quat_from_unit_axis(axis, angle, np.sqrt(_array_sum_squares(axis)))
+def _broadcast_view(a, shape):
+    """Return `a` itself if it has `shape`, else a read-only broadcast view of that shape."""
+    return a if a.shape == shape else np.broadcast_to(a, shape)
+
+
+def _axis_angle_block_safe(axis, angle, norm2):
+    """Quaternions (n, 4) of axes (n, 3) of squared norms in the safe range, finite angles."""
+    return _quat_from_unit_axis(axis, angle, np.sqrt(norm2))
 
 
 def _axis_angle_block(axis, angle):
