@@ -357,7 +357,8 @@ def main():
         misses_lines += [f'- {m}' for m in misses]
     else:
         misses_lines.append('- none in this run')
-    misses_lines += ['', 'Causes (figures from this run; suggested changes in bench/README.md):',
+    misses_lines += ['', 'Causes (figures from this run; what was changed for speed: '
+                     'bench/README.md):',
                      '']
     misses_lines += [f'- {c}' for c in causes(library, ros, poses)]
     text = '\n'.join(head + [line for s in sections for line in s + ['']] + misses_lines) + '\n'
