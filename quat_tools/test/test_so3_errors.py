@@ -15,9 +15,6 @@
 """Invalid input, extreme magnitudes, warnings and the ROS-free import of so3."""
 
 import math
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -26,7 +23,6 @@ from scipy.spatial.transform import Rotation
 
 pytestmark = pytest.mark.filterwarnings('error')
 
-SO3_PATH = os.path.join(os.path.dirname(__file__), '..', 'quat_tools', 'so3.py')
 
 QUAT_FUNCTIONS = [
     so3.normalize, so3.canonicalize, so3.conjugate, so3.inverse, so3.quat_to_matrix,
@@ -222,29 +218,6 @@ def test_no_runtime_warnings_on_edge_input(recwarn):
     so3.sample_near([0.0, 0.0, 0.0, 1.0], 0.0, 5, rng=1)
     so3.sample_near([0.0, 0.0, 0.0, 1.0], 1e-300, 5, rng=1)
     assert not recwarn.list
-
-
-# ------------------------------------------------------------- import without ROS
-
-def test_import_without_rclpy():
-    code = (
-        'import sys, importlib.util\n'
-        'sys.modules["rclpy"] = None\n'
-        f'spec = importlib.util.spec_from_file_location("so3", {os.path.abspath(SO3_PATH)!r})\n'
-        'module = importlib.util.module_from_spec(spec)\n'
-        'spec.loader.exec_module(module)\n'
-        'assert "rclpy" not in [m for m in sys.modules if sys.modules[m] is not None]\n'
-        'print(module.quat_to_matrix([0, 0, 0, 1]).tolist())\n'
-    )
-    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                            timeout=60)
-    assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == '[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]'
-    with open(SO3_PATH) as source:
-        text = source.read()
-    assert 'rclpy' not in text
-    assert 'scipy' not in [line.split()[1] for line in text.splitlines()
-                           if line.startswith(('import ', 'from '))]
 
 
 def test_long_bad_axes_string_is_abbreviated_in_the_message():

@@ -19,6 +19,7 @@ import math
 import numpy as np
 import pytest
 from quat_tools import so3
+from quat_tools.so3 import sampling
 from scipy import stats
 from scipy.spatial.transform import Rotation
 
@@ -117,7 +118,7 @@ def test_sample_near_inverse_cdf_accuracy_tiny_radius():
     # sampled angles at their quantiles must match u for any radius
     for max_angle in (1e-300, 1e-20, 1e-4, 3.0):
         u = np.linspace(0.0, 1.0, 101)
-        theta = so3._sample_ball_angles(max_angle, u)
+        theta = sampling._sample_ball_angles(max_angle, u)
         assert np.all(theta <= max_angle) and np.all(theta >= 0.0)
         x = theta / max_angle
         if max_angle < 1e-3:

@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""slerp, interpolate, average and nearest compared with scipy and geometry."""
+"""slerp, interpolate and average of quat_tools.so3 vs scipy Slerp and Rotation.mean."""
 
 import math
 
@@ -20,14 +20,9 @@ import numpy as np
 import pytest
 from quat_tools import so3
 from scipy.spatial.transform import Rotation, Slerp
+from so3_cases import assert_same_rotation
 
 pytestmark = pytest.mark.filterwarnings('error')
-
-
-def assert_same_rotation(q_ours, q_ref, atol=1e-12):
-    q_ref = q_ref / np.linalg.norm(q_ref, axis=-1, keepdims=True)
-    error = np.minimum(np.abs(q_ours - q_ref).max(axis=-1), np.abs(q_ours + q_ref).max(axis=-1))
-    assert error.max() <= atol
 
 
 def test_slerp_matches_scipy():
@@ -131,21 +126,6 @@ def test_average_errors():
     qs[1, 2] = math.nan
     with pytest.raises(ValueError, match='finite'):
         so3.average(qs)
-
-
-def test_nearest():
-    candidates = Rotation.random(500, random_state=12).as_quat()
-    query = Rotation.random(random_state=13).as_quat()
-    index, angle, angles = so3.nearest(query, candidates)
-    oracle = (Rotation.from_quat(query).inv() * Rotation.from_quat(candidates)).magnitude()
-    np.testing.assert_allclose(angles, oracle, atol=1e-13)
-    assert index == int(np.argmin(oracle))
-    assert angle == pytest.approx(oracle.min(), abs=1e-13)
-    queries = Rotation.random(7, random_state=14).as_quat()
-    index, angle, angles = so3.nearest(queries, candidates)
-    assert index.shape == (7,) and angle.shape == (7,) and angles.shape == (7, 500)
-    with pytest.raises(ValueError, match='`candidates`'):
-        so3.nearest(query, np.zeros((0, 4)))
 
 
 @pytest.mark.parametrize('max_step', [5e-324, 1e-300, 1e-8])

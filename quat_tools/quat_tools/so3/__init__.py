@@ -1,0 +1,93 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Rotations in 3-D (the group SO(3)) with unit quaternions, using numpy only.
+
+This package has no ROS dependency; it needs only numpy (>= 1.22).  Its modules, one per
+concern: :mod:`.quaternions` (algebra), :mod:`.matrices`, :mod:`.axangles` (axis-angle and
+rotation vectors), :mod:`.euler`, :mod:`.metrics` (distances, nearest), :mod:`.sampling`,
+:mod:`.interpolation` (slerp, averaging), on the shared helpers of :mod:`._common`; every
+public name is re-exported here, so ``from quat_tools import so3`` is all a user needs.
+
+Conventions
+-----------
+* A quaternion is an array ``[x, y, z, w]`` (vector part first, scalar part
+  last, as in ROS ``geometry_msgs/Quaternion`` and scipy).  In the notation of
+  [1]_, ``q = q0 + q1 i + q2 j + q3 k`` is stored as ``[q1, q2, q3, q0]``.
+* Every function is vectorized over leading dimensions: quaternions have shape
+  ``(..., 4)``, rotation matrices ``(..., 3, 3)``, vectors and rotation vectors
+  ``(..., 3)``, angles ``(...)``.  Leading dimensions broadcast.
+* Angles are in radians.  Rotation angles are returned in ``[0, pi]``; Euler
+  angles in ``(-pi, pi]`` (the middle one in ``[0, pi]`` or ``[-pi/2, pi/2]``).
+* The rotation of a vector ``x`` by the unit quaternion ``q`` is
+  ``x' = q x q*`` [1]_, i.e. active rotation, matrices act on column vectors.
+  ``q = cos(theta/2) + sin(theta/2) n`` rotates by ``theta`` about the unit
+  axis ``n``.  "Apply ``p`` first, then ``q``" is the product ``q p``.
+* Input quaternions need not be unit: they are normalized.  ``q`` and ``-q``
+  are the same rotation.  Every returned quaternion is unit and *canonical*:
+  ``w >= 0`` and, if ``w == 0``, the first non-zero of ``x, y, z`` is positive.
+* Normalization is exactly scale invariant (inputs are first scaled by a power
+  of two), so any non-zero finite quaternion works, even with components like
+  ``1e-300`` or ``1e300``.  Only a quaternion whose four components are all
+  exactly zero is rejected as "zero norm".
+
+Errors
+------
+Invalid input raises ``ValueError`` with a message that names the argument and
+the problem: wrong shape, non-real or non-finite values, zero norm, a matrix
+that is not a rotation (with its orthogonality error and determinant), an
+unknown Euler axes string (listing the valid ones), bad sizes or weights.  No
+numpy floating point warning is emitted for any input.
+
+References
+----------
+.. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions,
+   Carnegie Mellon University.
+.. [2] S. W. Shepperd, "Quaternion from rotation matrix", Journal of Guidance
+   and Control 1(3), 1978, pp. 223-224.
+.. [3] E. Bernardes and S. Viollet, "Quaternion to Euler angles conversion: A
+   direct, general and computationally efficient method", PLoS ONE 17(11),
+   2022, e0276302.
+.. [4] M. Alexa, "Super-Fibonacci Spirals: Fast, Low-Discrepancy Sampling of
+   SO(3)", CVPR 2022, pp. 8291-8300.
+.. [5] F. L. Markley, Y. Cheng, J. L. Crassidis and Y. Oshman, "Averaging
+   Quaternions", Journal of Guidance, Control, and Dynamics 30(4), 2007,
+   pp. 1193-1197.
+.. [6] N. J. Higham, "Matrix nearness problems and applications", in
+   Applications of Matrix Theory, Oxford University Press, 1989 (orthogonal
+   Procrustes / polar decomposition).
+
+"""
+
+from .quaternions import normalize, canonicalize, conjugate, inverse, multiply, compose, rotate
+from .matrices import quat_to_matrix, matrix_to_quat, orthogonality_error, nearest_rotation
+from .axangles import (
+    quat_to_axis_angle, axis_angle_to_quat, matrix_to_axis_angle, axis_angle_to_matrix,
+    quat_to_rotvec, rotvec_to_quat)
+from .euler import EULER_AXES, euler_to_quat, quat_to_euler
+from .metrics import distance, matrix_distance, nearest
+from .sampling import sample_uniform, sample_super_fibonacci, sample_near
+from .interpolation import slerp, interpolate, average
+
+__all__ = [
+    'EULER_AXES',
+    'normalize', 'canonicalize', 'conjugate', 'inverse', 'multiply', 'compose', 'rotate',
+    'quat_to_matrix', 'matrix_to_quat', 'quat_to_axis_angle', 'axis_angle_to_quat',
+    'matrix_to_axis_angle', 'axis_angle_to_matrix', 'quat_to_rotvec', 'rotvec_to_quat',
+    'quat_to_euler', 'euler_to_quat',
+    'distance', 'matrix_distance', 'orthogonality_error', 'nearest_rotation',
+    'sample_uniform', 'sample_super_fibonacci', 'sample_near',
+    'slerp', 'interpolate', 'average', 'nearest',
+]

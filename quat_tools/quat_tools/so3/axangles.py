@@ -1,0 +1,282 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Axis-angle pairs and rotation vectors, to and from quaternions and matrices.
+
+Convention: ``q = cos(theta/2) + sin(theta/2) n`` with unit axis ``n``; returned angles are
+``theta = 2 atan2(|q_vec|, w)`` in ``[0, pi]`` and the axis of the identity is ``(1, 0, 0)``;
+a rotation vector is ``theta n``.
+
+Imports: :mod:`._common`, :mod:`.matrices`.
+"""
+
+import math
+
+import numpy as np
+
+from ._common import (
+    _ARRAY_OPS, _FLOAT_OPS, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _array_sum_squares, _as_array,
+    _blockwise, _canonical_floats, _canonical_unit_floats, _canonicalize_unit, _check_finite,
+    _float_scale, _float_split_norm, _single_floats, _split_norm, _unit_quat, _where_text)
+from .matrices import matrix_to_quat, quat_to_matrix
+
+
+_X_AXIS = (1.0, 0.0, 0.0)
+
+
+def _axis_angle_from_unit(ops, vector, w):
+    """Axis and angle of canonical unit quaternions, given as vector part and w."""
+    axis, sin_half = ops.split_norm(vector)
+    angle = 2.0 * ops.atan2(sin_half, w)
+    return ops.select_rows(sin_half == 0.0, _X_AXIS, axis), angle
+
+
+def _axis_factor_and_w(ops, angle, norm=1.0):
+    """
+    Return ``(f, w)`` with ``[f axis, w]`` the quaternion of `angle` about `axis`.
+
+    ``f = +-sin(angle/2) / norm`` (`norm` the length of the axis) and
+    ``w = |cos(angle/2)| >= 0``: the sign is already the canonical one unless
+    ``w == 0``.  With ``t = tan(angle/4)`` (one transcendental function, much
+    faster for arrays than sin and cos): ``sin(angle/2) = 2 t / (1 + t^2)``,
+    ``cos(angle/2) = (1 - t^2) / (1 + t^2)``; ``|t| < 1e19`` for finite angles.
+    """
+    t = ops.tan(0.25 * angle)
+    t2 = t * t
+    one_plus, one_minus = 1.0 + t2, 1.0 - t2
+    return (t + t) / (one_plus * ops.copysign(norm, one_minus)), ops.abs(one_minus) / one_plus
+
+
+def quat_to_axis_angle(q):
+    """
+    Return the rotation axes and angles of quaternions.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions ``[x, y, z, w]`` (normalized first).
+
+    Returns
+    -------
+    axis : ndarray, shape (..., 3)
+        Unit axes ``n = v / |v|`` (``v`` the vector part of the canonical
+        quaternion); ``(1, 0, 0)`` for the identity.
+    angle : ndarray, shape (...)
+        ``theta = 2 atan2(|v|, w)`` in ``[0, pi]``; accurate near 0 and pi
+        (unlike ``2 acos(w)``).
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (from quaternion to axis-angle).
+
+    """
+    single = _single_floats(q, 4)
+    if single is not None:
+        unit = _canonical_unit_floats(single)
+        axis, angle = _axis_angle_from_unit(_FLOAT_OPS, unit[:3], unit[3])
+        return np.array(axis), np.float64(angle)
+    unit = _unit_quat(q, 'q')
+    return _axis_angle_from_unit(_ARRAY_OPS, unit[..., :3], unit[..., 3])
+
+
+def _quat_from_unit_axis(axis, angle, norm=1.0):
+    """Canonical quaternions [sin(angle/2) axis, cos(angle/2)] (unit axis, or of length `norm`)."""
+    lead = np.broadcast_shapes(axis.shape[:-1], np.shape(angle))
+    q = np.empty(lead + (4,))
+    factor, q[..., 3] = _axis_factor_and_w(_ARRAY_OPS, angle, norm)
+    for i in range(3):  # faster than one broadcast multiply (inner loops of 3)
+        np.multiply(axis[..., i], factor, out=q[..., i])
+    if (q[..., 3] == 0.0).any():
+        _canonicalize_unit(q)
+    return q
+
+
+def axis_angle_to_quat(axis, angle):
+    """
+    Return the quaternions of rotations by `angle` about `axis`.
+
+    Parameters
+    ----------
+    axis : array_like, shape (..., 3)
+        Rotation axes; normalized first (any non-zero finite length).  A zero
+        axis is accepted only with a zero angle (identity).
+    angle : array_like, shape (...)
+        Finite angles in radians, any value (the result is made canonical).
+        Leading dimensions broadcast with those of `axis`.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Canonical ``[sin(theta/2) n, cos(theta/2)]``.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (``q = cos(theta/2) + sin(theta/2) n``).
+
+    """
+    axis_single = _single_floats(axis, 3)
+    if axis_single is not None and type(angle) in (float, int) and math.isfinite(angle):
+        unit_axis = _float_split_norm(axis_single)[0]
+        factor, w = _axis_factor_and_w(_FLOAT_OPS, angle)
+        return np.array(_canonical_floats(_float_scale(unit_axis, factor) + [w]))
+    axis = _as_array(axis, 'axis', (3,))
+    angle = _as_array(angle, 'angle', ())
+    norm2 = _array_sum_squares(axis)
+    # Common case (this also validates): every axis norm in the safe range, finite angles.
+    safe = (norm2.min(initial=_SAFE_NORM2_MAX) >= _SAFE_NORM2_MIN
+            and norm2.max(initial=_SAFE_NORM2_MIN) <= _SAFE_NORM2_MAX
+            and np.isfinite(angle).all())
+    if not safe:
+        _check_finite(axis, 'axis')
+        _check_finite(angle, 'angle')
+        zero_axis = ~(axis != 0.0).any(axis=-1)
+        if zero_axis.any():
+            bad = zero_axis & (angle != 0.0)
+            if bad.any():
+                raise ValueError(
+                    'Expected `axis` to be non-zero where `angle` is non-zero, got a zero axis'
+                    f'{_where_text(bad)}.')
+    lead = np.broadcast_shapes(axis.shape[:-1], angle.shape)
+    axis, angle, norm2 = (_broadcast_view(axis, lead + (3,)), _broadcast_view(angle, lead),
+                          _broadcast_view(norm2, lead))
+    if safe:
+        return _blockwise(_axis_angle_block_safe, axis, (4,), angle, norm2)
+    return _blockwise(_axis_angle_block, axis, (4,), angle)
+
+
+def _broadcast_view(a, shape):
+    """Return `a` itself if it has `shape`, else a read-only broadcast view of that shape."""
+    return a if a.shape == shape else np.broadcast_to(a, shape)
+
+
+def _axis_angle_block_safe(axis, angle, norm2):
+    """Quaternions (n, 4) of axes (n, 3) of squared norms in the safe range, finite angles."""
+    return _quat_from_unit_axis(axis, angle, np.sqrt(norm2))
+
+
+def _axis_angle_block(axis, angle):
+    """Quaternions (n, 4) of axes (n, 3) (not unit, zero only for zero angles) and angles."""
+    unit, _ = _split_norm(axis)
+    return _quat_from_unit_axis(unit, angle)
+
+
+def matrix_to_axis_angle(R, tolerance=1e-3, project=False):
+    """
+    Return the rotation axes and angles of rotation matrices.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+        Rotation matrices.
+    tolerance, project
+        As in :func:`matrix_to_quat`.
+
+    Returns
+    -------
+    axis : ndarray, shape (..., 3)
+        Unit axes; ``(1, 0, 0)`` for the identity.
+    angle : ndarray, shape (...)
+        Angles in ``[0, pi]``.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions.
+    .. [2] S. W. Shepperd, "Quaternion from rotation matrix", 1978.
+
+    """
+    return quat_to_axis_angle(matrix_to_quat(R, tolerance=tolerance, project=project))
+
+
+def axis_angle_to_matrix(axis, angle):
+    """
+    Return the rotation matrices of rotations by `angle` about `axis`.
+
+    Parameters
+    ----------
+    axis : array_like, shape (..., 3)
+        Rotation axes (normalized first).
+    angle : array_like, shape (...)
+        Angles in radians.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions.
+
+    """
+    return quat_to_matrix(axis_angle_to_quat(axis, angle))
+
+
+def quat_to_rotvec(q):
+    """
+    Return rotation vectors ``theta n`` of quaternions.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions ``[x, y, z, w]`` to convert (normalized first).
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        Axis times angle, with the angle in ``[0, pi]``.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions.
+
+    """
+    axis, angle = quat_to_axis_angle(q)
+    return axis * angle[..., None]
+
+
+def rotvec_to_quat(rotvec):
+    """
+    Return quaternions of rotation vectors ``theta n``.
+
+    Parameters
+    ----------
+    rotvec : array_like, shape (..., 3)
+        Rotation vectors, angle ``|rotvec|`` about ``rotvec / |rotvec|``; the
+        zero vector is the identity.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Canonical unit quaternions.
+
+    Raises
+    ------
+    ValueError
+        Wrong shape, non-finite values, or a norm that overflows.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions.
+
+    """
+    v = _as_array(rotvec, 'rotvec', (3,))
+    _check_finite(v, 'rotvec')
+    axis, angle = _split_norm(v)
+    if not np.isfinite(angle).all():
+        raise ValueError(
+            f'Expected `rotvec` to have a finite norm, got an overflowing norm'
+            f'{_where_text(~np.isfinite(angle))}.')
+    return _quat_from_unit_axis(axis, angle)

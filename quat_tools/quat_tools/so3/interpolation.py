@@ -1,0 +1,171 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Interpolation and averaging of rotations: slerp, interpolate, average.
+
+Convention: interpolation follows the shortest geodesic (``q`` vs ``-q`` chosen for an angle
+<= pi); the average is Markley's eigenvector one, insensitive to the signs of the inputs.
+
+Imports: :mod:`._common`, :mod:`.quaternions`, :mod:`.axangles`, :mod:`.metrics`.
+"""
+
+import math
+
+import numpy as np
+
+from ._common import _as_angle_array, _as_array, _check_finite, _unit_quat
+from .quaternions import conjugate, multiply
+from .axangles import quat_to_rotvec, rotvec_to_quat
+from .metrics import distance
+
+
+def slerp(q0, q1, t):
+    """
+    Spherical linear interpolation along the shortest geodesic.
+
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (..., 4)
+        End rotations (normalized first); leading dimensions broadcast.
+    t : array_like, shape (m...)
+        Interpolation parameters (0 gives `q0`, 1 gives `q1`; other finite
+        values extrapolate along the same geodesic).
+
+    Returns
+    -------
+    ndarray, shape (m..., ..., 4)
+        ``q0 exp(t log(q0^-1 q1))``: the rotation ``q0`` followed (in the
+        body frame) by the fraction ``t`` of the relative rotation, with the
+        relative rotation taken with angle <= pi (shortest path).  Stable for
+        ``q0 ~ +-q1`` (no division by ``sin`` of a small angle).
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (geodesics on the unit quaternion sphere).
+
+    """
+    q0 = _unit_quat(q0, 'q0')
+    q1 = _unit_quat(q1, 'q1')
+    t = _as_angle_array(t, 't')
+    relative = quat_to_rotvec(multiply(conjugate(q0), q1))
+    steps = t.reshape(t.shape + (1,) * relative.ndim) * relative
+    return multiply(q0, rotvec_to_quat(steps))
+
+
+# interpolate() refuses a max_step that would need more points than this (memory bound).
+_MAX_INTERPOLATION_STEPS = 10_000_000
+
+
+def interpolate(q0, q1, n=None, max_step=None):
+    """
+    Return evenly spaced rotations on the shortest geodesic from q0 to q1.
+
+    Exactly one of `n` and `max_step` must be given.
+
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (4,)
+        End rotations (normalized first).
+    n : int, optional
+        Number of points, >= 2.
+    max_step : float, optional
+        Largest geodesic step in radians, > 0; then
+        ``n = max(2, ceil(distance(q0, q1) / max_step) + 1)``.
+
+    Returns
+    -------
+    ndarray, shape (n, 4)
+        Canonical unit quaternions, first ``q0`` and last ``q1`` (canonical),
+        consecutive ones separated by equal geodesic steps.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions.
+
+    """
+    start = _unit_quat(q0, 'q0')
+    end = _unit_quat(q1, 'q1')
+    for name, value in (('q0', start), ('q1', end)):
+        if value.shape != (4,):
+            raise ValueError(f'Expected `{name}` to have shape (4,), got {value.shape}.')
+    if (n is None) == (max_step is None):
+        raise ValueError('Expected exactly one of `n` and `max_step` to be given.')
+    if n is not None:
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
+            raise ValueError(f'Expected `n` to be an integer >= 2, got {n!r}.')
+        count = int(n)
+    else:
+        if isinstance(max_step, bool) or not isinstance(max_step, (int, float, np.number)) \
+                or not (max_step > 0.0 and math.isfinite(max_step)):
+            raise ValueError(f'Expected `max_step` to be a finite number > 0, got {max_step!r}.')
+        steps = float(distance(start, end)) / float(max_step)
+        if steps > _MAX_INTERPOLATION_STEPS:  # also inf, for a subnormal max_step
+            raise ValueError(f'Expected `max_step` to need at most {_MAX_INTERPOLATION_STEPS} '
+                             f'steps, got {max_step!r} ({steps:.3g} steps).')
+        count = max(2, math.ceil(steps) + 1)
+    path = slerp(start, end, np.linspace(0.0, 1.0, count))
+    path[0] = start
+    path[-1] = end
+    return path
+
+
+def average(qs, weights=None):
+    """
+    Return the (weighted) average rotation of quaternions (Markley et al.).
+
+    The average maximizes ``sum w_i (q . q_i)^2``: it is the eigenvector of
+    the largest eigenvalue of ``M = sum w_i q_i q_i^T`` (unit ``q_i``), so the
+    signs of the inputs do not matter.
+
+    Parameters
+    ----------
+    qs : array_like, shape (n, ..., 4)
+        Quaternions (normalized first), n >= 1.
+    weights : array_like, shape (n,), optional
+        Finite non-negative weights, not all zero; default all ones.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Canonical unit quaternion.  If the largest eigenvalue is repeated the
+        average is not unique and one of the maximizers is returned.
+
+    References
+    ----------
+    .. [5] F. L. Markley, Y. Cheng, J. L. Crassidis and Y. Oshman, "Averaging
+       Quaternions", Journal of Guidance, Control, and Dynamics 30(4), 2007.
+
+    """
+    q = _as_array(qs, 'qs', (4,))
+    if q.ndim < 2 or len(q) == 0:
+        raise ValueError(f'Expected `qs` to have shape (n, ..., 4) with n >= 1, got {q.shape}.')
+    q = _unit_quat(q, 'qs', canonical=False)
+    if weights is None:
+        w = np.ones(len(q))
+    else:
+        w = _as_array(weights, 'weights', ())
+        if w.shape != (len(q),):
+            raise ValueError(
+                f'Expected `weights` to have shape ({len(q)},) like `qs`, got {w.shape}.')
+        _check_finite(w, 'weights')
+        if (w < 0.0).any():
+            raise ValueError(f'Expected `weights` to be >= 0, got {w.min():g}.')
+        if not (w > 0.0).any():
+            raise ValueError('Expected `weights` to have a positive entry, got all zeros.')
+        w = w / w.max()
+    m = np.einsum('n,n...i,n...j->...ij', w, q, q)
+    _, vectors = np.linalg.eigh(m)
+    return _unit_quat(vectors[..., :, -1], 'average')

@@ -1,0 +1,282 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Quaternion algebra: normalize, canonicalize, conjugate, inverse, multiply, compose, rotate.
+
+Convention: ``[x, y, z, w]``; the Hamilton product ``pq = (p0 q0 - p.q, p0 q + q0 p + p x q)``
+is "apply ``q`` first, then ``p``"; ``x' = q x q*`` rotates a vector (Mason, Lecture 8).
+
+Imports: :mod:`._common`.
+"""
+
+import numpy as np
+
+from ._common import (
+    _IDENTITY, _as_array, _canonical_floats, _canonical_unit_floats, _canonicalize_unit,
+    _check_finite, _float_split_norm, _single_floats, _stack_last, _unit_quat)
+
+
+def _hamilton(p, q):
+    """
+    Hamilton product of quaternions given as (x, y, z, w) component tuples [1]_.
+
+    pq = (p0 q0 - p.q, p0 q + q0 p + p x q), with p0, q0 the scalar parts.
+    """
+    px, py, pz, pw = p
+    qx, qy, qz, qw = q
+    return (pw * qx + qw * px + (py * qz - pz * qy),
+            pw * qy + qw * py + (pz * qx - px * qz),
+            pw * qz + qw * pz + (px * qy - py * qx),
+            pw * qw - (px * qx + py * qy + pz * qz))
+
+
+def normalize(q, return_norm=False):
+    """
+    Return the canonical unit quaternion of the same rotation as `q`.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions ``[x, y, z, w]``, any non-zero finite norm.
+    return_norm : bool, optional
+        If True, also return the norms of the input quaternions.
+
+    Returns
+    -------
+    unit : ndarray, shape (..., 4)
+        ``q / |q|`` or ``-q / |q|``, whichever is canonical.
+    norm : ndarray, shape (...)
+        Only if `return_norm`: ``|q|``, computed as ``m * |q / m|`` with ``m`` a
+        power of two near ``max |q_i|``; it may overflow to inf for components
+        near the largest float, while `unit` is still exact.
+
+    Raises
+    ------
+    ValueError
+        Wrong shape, non-finite values or a zero quaternion.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (length ``|q| = sqrt(q q*)``).
+
+    """
+    single = _single_floats(q, 4)
+    if single is not None:
+        unit, norm = _float_split_norm(single)
+        unit = np.array(_canonical_floats(unit))
+        return (unit, np.float64(norm)) if return_norm else unit
+    return _unit_quat(q, 'q', return_norm=return_norm)
+
+
+def canonicalize(q):
+    """
+    Return the canonical form of quaternions: unit, ``w >= 0``.
+
+    If ``w == 0`` the first non-zero of ``x, y, z`` is made positive.  Since
+    ``q`` and ``-q`` are the same rotation, this picks one representative.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions ``[x, y, z, w]`` to canonicalize (normalized first).
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       ("quaternions q and -q represent the same rotation").
+
+    """
+    return _unit_quat(q, 'q')
+
+
+def conjugate(q):
+    """
+    Return the conjugate ``q* = (q0, -q)`` of the normalized quaternions.
+
+    For a unit quaternion the conjugate is the inverse rotation.  As all
+    returned quaternions are unit and canonical, this equals :func:`inverse`.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions ``[x, y, z, w]`` to conjugate.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Canonical ``[-x, -y, -z, w] / |q|``.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (conjugate; "inverse of rotation q is the conjugate q*").
+
+    """
+    unit = _unit_quat(q, 'q')
+    unit[..., :3] *= -1.0
+    return _canonicalize_unit(unit)
+
+
+def inverse(q):
+    """
+    Return the inverse rotation, ``q^-1 = q* / |q|^2``, as a unit quaternion.
+
+    The algebraic inverse of a non-unit quaternion has norm ``1/|q|``; here,
+    like every returned quaternion, it is normalized and canonical, so this
+    equals :func:`conjugate`.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions ``[x, y, z, w]`` to invert.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (quaternion inverse).
+
+    """
+    return conjugate(q)
+
+
+def multiply(p, q):
+    """
+    Return the Hamilton product ``p q`` of the normalized quaternions.
+
+    ``p q`` is the rotation "apply `q` first, then `p`".
+
+    Parameters
+    ----------
+    p, q : array_like, shape (..., 4)
+        Quaternions ``[x, y, z, w]``; leading dimensions broadcast.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Canonical unit quaternion of
+        ``pq = (p0 q0 - p.q, p0 q + q0 p + p x q)``.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (quaternion product; composition ``q (p x p*) q* = (qp) x (qp)*``).
+
+    """
+    p_single = _single_floats(p, 4)
+    q_single = _single_floats(q, 4)
+    if p_single is not None and q_single is not None:
+        return np.array(_canonical_unit_floats(
+            _hamilton(_float_split_norm(p_single)[0], _float_split_norm(q_single)[0])))
+    p = _unit_quat(p, 'p', canonical=False)
+    q = _unit_quat(q, 'q', canonical=False)
+    lead = np.broadcast_shapes(p.shape[:-1], q.shape[:-1])
+    product = _stack_last(_hamilton(np.moveaxis(p, -1, 0), np.moveaxis(q, -1, 0)), lead)
+    return _unit_quat(product, 'product')
+
+
+# Up to this many single rotations, compose() multiplies in plain floats (cheaper than arrays).
+_FLOAT_CHAIN_MAX = 512
+
+
+def compose(qs):
+    """
+    Return the product ``q0 q1 ... qn`` of a sequence of rotations.
+
+    The rotation ``qn`` is applied first and ``q0`` last.
+
+    Parameters
+    ----------
+    qs : sequence of array_like (..., 4), or array_like, shape (n, ..., 4)
+        The quaternions; leading dimensions of the elements broadcast.  An
+        empty sequence gives the identity.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Canonical unit quaternion of the product.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (composition of rotations is the quaternion product).
+
+    """
+    if isinstance(qs, np.ndarray):
+        items = _as_array(qs, 'qs', (4,))
+    else:
+        items = [_as_array(q, f'qs[{i}]', (4,)) for i, q in enumerate(qs)]
+        if not items:
+            return np.array(_IDENTITY)
+        items = np.stack(np.broadcast_arrays(*items))
+    if items.ndim < 2:
+        raise ValueError(f'Expected `qs` to have shape (n, ..., 4), got {items.shape}.')
+    if len(items) == 0:
+        return np.broadcast_to(np.array(_IDENTITY), items.shape[1:]).copy()
+    unit = _unit_quat(items, 'qs', canonical=False)
+    if unit.ndim == 2 and len(unit) <= _FLOAT_CHAIN_MAX:
+        # A short chain of single rotations: the product in plain floats is cheapest.
+        product = unit[0].tolist()
+        for q in unit[1:].tolist():
+            product = _hamilton(product, q)
+        return np.array(_canonical_unit_floats(list(product)))
+    # Pairwise (tree) reduction keeps the order, q0 q1 ... qn = (q0 q1)(q2 q3)..., and takes
+    # log2(n) vectorized products instead of n Python-level ones.
+    product = np.moveaxis(unit, -1, 0)
+    while product.shape[1] > 1:
+        count = product.shape[1]
+        pairs = np.stack(_hamilton(product[:, 0:count - 1:2], product[:, 1::2]))
+        product = np.concatenate([pairs, product[:, count - 1:]], axis=1) if count % 2 else pairs
+    return _unit_quat(np.moveaxis(product[:, 0], 0, -1), 'product')
+
+
+def rotate(q, v):
+    """
+    Rotate vectors `v` by the rotations `q`: the vector part of ``q v q*``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions ``[x, y, z, w]`` (normalized first).
+    v : array_like, shape (..., 3)
+        Vectors; leading dimensions broadcast with those of `q`.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        ``v + 2 w (u x v) + 2 u x (u x v)`` with ``u`` the vector part of the
+        unit quaternion, which expands ``q v q*``.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (rotation using unit quaternions, ``x' = q x q*``).
+
+    """
+    q = _unit_quat(q, 'q', canonical=False)
+    v = _as_array(v, 'v', (3,))
+    _check_finite(v, 'v')
+    u, w = q[..., :3], q[..., 3:]
+    t = np.cross(u, v)
+    t += t
+    return v + w * t + np.cross(u, t)

@@ -1,0 +1,214 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Sampling of rotations: uniform (Haar), super-Fibonacci, uniform in a geodesic ball.
+
+Convention: the Haar measure of SO(3) is the uniform measure on the unit quaternions (S^3);
+random draws take a ``numpy.random.Generator``, an int seed or None.
+
+Imports: :mod:`._common`, :mod:`.quaternions`, :mod:`.axangles`.
+"""
+
+import math
+
+import numpy as np
+
+from ._common import _BLOCK_ROWS, _split_norm, _unit_quat
+from .quaternions import multiply
+from .axangles import _quat_from_unit_axis
+
+
+def _as_generator(rng):
+    if rng is None:
+        global _DEFAULT_RNG
+        if _DEFAULT_RNG is None:
+            _DEFAULT_RNG = np.random.default_rng()
+        return _DEFAULT_RNG
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool) and rng >= 0:
+        return np.random.default_rng(int(rng))
+    raise ValueError(
+        f'Expected `rng` to be None, a numpy.random.Generator or a non-negative int seed, '
+        f'got {rng!r}.')
+
+
+_DEFAULT_RNG = None
+
+
+def _as_count(n, name='n'):
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
+        raise ValueError(f'Expected `{name}` to be a non-negative integer, got {n!r}.')
+    return int(n)
+
+
+def sample_uniform(n, rng=None):
+    """
+    Return `n` rotations drawn uniformly (Haar measure) from SO(3).
+
+    A 4-D standard normal vector, normalized, is uniform on the unit sphere
+    S^3, whose uniform measure is the Haar measure of SO(3).
+
+    Parameters
+    ----------
+    n : int
+        Number of samples (>= 0).
+    rng : numpy.random.Generator or int or None, optional
+        Random generator or seed.  None uses a module-level generator seeded
+        from OS entropy on first use.
+
+    Returns
+    -------
+    ndarray, shape (n, 4)
+        Canonical unit quaternions.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (measure, probabilities, sampling).
+
+    """
+    n = _as_count(n)
+    generator = _as_generator(rng)
+    out = np.empty((n, 4))
+    for start in range(0, n, _BLOCK_ROWS):
+        block = out[start:start + _BLOCK_ROWS]
+        block[...] = _unit_quat(generator.standard_normal(block.shape), 'sample')
+    return out
+
+
+# The real root of psi^4 = psi + 4 (Alexa 2022).
+_SUPER_FIBONACCI_PSI = 1.533751168755204288118041
+
+
+def sample_super_fibonacci(n):
+    """
+    Return `n` deterministic, low-discrepancy rotations (super-Fibonacci spiral).
+
+    Sample ``i`` has ``s = i + 1/2``, ``r = sqrt(s/n)``, ``R = sqrt(1 - s/n)``,
+    ``alpha = 2 pi s / sqrt(2)``, ``beta = 2 pi s / psi`` (``psi^4 = psi + 4``)
+    and quaternion ``[r sin(alpha), r cos(alpha), R sin(beta), R cos(beta)]``
+    (any fixed assignment of the four components keeps the properties).
+
+    Parameters
+    ----------
+    n : int
+        Number of samples (>= 0).
+
+    Returns
+    -------
+    ndarray, shape (n, 4)
+        Canonical unit quaternions, the same for the same `n`.
+
+    References
+    ----------
+    .. [4] M. Alexa, "Super-Fibonacci Spirals: Fast, Low-Discrepancy Sampling
+       of SO(3)", CVPR 2022.
+
+    """
+    n = _as_count(n)
+    s = np.arange(n) + 0.5
+    ratio = s / n if n else s
+    r = np.sqrt(ratio)
+    big_r = np.sqrt(1.0 - ratio)
+    alpha = (2.0 * np.pi / math.sqrt(2.0)) * s
+    beta = (2.0 * np.pi / _SUPER_FIBONACCI_PSI) * s
+    q = np.stack([r * np.sin(alpha), r * np.cos(alpha),
+                  big_r * np.sin(beta), big_r * np.cos(beta)], axis=-1)
+    return _unit_quat(q, 'sample')
+
+
+def _versine_ratio(phi):
+    """``(phi - sin(phi)) / phi^3``, by its Taylor series below 0.5 (no cancellation)."""
+    phi2 = phi * phi
+    series = (1.0 - phi2 / 20.0 * (1.0 - phi2 / 42.0 * (1.0 - phi2 / 72.0 * (
+        1.0 - phi2 / 110.0 * (1.0 - phi2 / 156.0 * (1.0 - phi2 / 210.0)))))) / 6.0
+    big = np.maximum(phi, 0.5)
+    return np.where(phi < 0.5, series, (big - np.sin(big)) / big ** 3)
+
+
+def _sample_ball_angles(max_angle, u):
+    """
+    Angles with density proportional to ``1 - cos(theta)`` on [0, max_angle].
+
+    Solves ``theta - sin(theta) = u (max_angle - sin(max_angle))`` for
+    ``theta = max_angle x``, i.e. ``x^3 G(max_angle x) = u G(max_angle)``
+    with ``G(phi) = (phi - sin(phi)) / phi^3`` (series for small ``phi``, so
+    tiny `max_angle` keeps full relative accuracy).  The left side is convex
+    and increasing in ``x`` and ``x = cbrt(u)`` lies right of the root, so
+    Newton's method converges monotonically; it is clipped to [0, 1].
+    """
+    target = u * _versine_ratio(max_angle)
+    x = np.cbrt(u)
+    for _ in range(50):
+        phi = max_angle * x
+        residual = x ** 3 * _versine_ratio(phi) - target
+        half_sinc = np.sinc(phi / (2.0 * np.pi))  # sin(phi/2) / (phi/2)
+        slope = 0.5 * x * x * half_sinc * half_sinc
+        step = np.divide(residual, slope, out=np.zeros_like(x), where=slope > 0.0)
+        x = np.clip(x - step, 0.0, 1.0)
+        if not (np.abs(step) > 1e-15 * x).any():
+            break
+    return max_angle * x
+
+
+def sample_near(center, max_angle, n, rng=None):
+    """
+    Return `n` rotations uniform in the geodesic ball around `center`.
+
+    Uniform means w.r.t. the Haar measure restricted to the rotations within
+    `max_angle` of `center`: ``center * delta`` with ``delta`` a rotation about
+    a uniform axis on S^2 by an angle with density proportional to
+    ``1 - cos(theta)`` on ``[0, max_angle]`` (CDF
+    ``(theta - sin theta) / (max_angle - sin max_angle)``).
+
+    Parameters
+    ----------
+    center : array_like, shape (4,)
+        Quaternion ``[x, y, z, w]`` of the ball center (normalized first).
+    max_angle : float
+        Ball radius in radians, >= 0; values above pi mean all of SO(3).
+    n : int
+        Number of samples (>= 0).
+    rng : numpy.random.Generator or int or None, optional
+        As in :func:`sample_uniform`.
+
+    Returns
+    -------
+    ndarray, shape (n, 4)
+        Canonical unit quaternions, each within `max_angle` of `center`.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (Haar measure).
+
+    """
+    center = _unit_quat(center, 'center')
+    if center.shape != (4,):
+        raise ValueError(f'Expected `center` to have shape (4,), got {center.shape}.')
+    if isinstance(max_angle, bool) or not isinstance(max_angle, (int, float, np.number)) or \
+            not (max_angle >= 0.0 and math.isfinite(max_angle)):
+        raise ValueError(
+            f'Expected `max_angle` to be a finite number >= 0, got {max_angle!r}.')
+    max_angle = min(float(max_angle), math.pi)
+    n = _as_count(n)
+    generator = _as_generator(rng)
+    axis = generator.standard_normal((n, 3))
+    u = generator.random(n)
+    unit_axis, norm = _split_norm(axis)
+    unit_axis[norm == 0.0] = (1.0, 0.0, 0.0)
+    delta = _quat_from_unit_axis(unit_axis, _sample_ball_angles(max_angle, u))
+    return multiply(center, delta) if n else delta

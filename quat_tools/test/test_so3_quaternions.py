@@ -1,0 +1,111 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Quaternion algebra of quat_tools.so3 (normalize, products, compose, rotate) vs scipy."""
+
+import math
+
+import numpy as np
+import pytest
+from quat_tools import so3
+from scipy.spatial.transform import Rotation
+from so3_cases import (
+    all_quats, assert_canonical_unit, assert_same_rotation, hard_quats, random_quats)
+import transforms3d.quaternions as t3d_quat
+
+pytestmark = pytest.mark.filterwarnings('error')
+
+
+def test_multiply_matches_scipy_and_matrix_product():
+    p = random_quats(seed=1)
+    q = np.concatenate([random_quats(seed=2)[:-len(hard_quats())], hard_quats()])
+    product = so3.multiply(p, q)
+    assert_canonical_unit(product)
+    assert_same_rotation(product, (Rotation.from_quat(p) * Rotation.from_quat(q)).as_quat())
+    np.testing.assert_allclose(
+        so3.quat_to_matrix(product),
+        Rotation.from_quat(p).as_matrix() @ Rotation.from_quat(q).as_matrix(), atol=1e-13)
+    for a, b, c in zip(p[::101], q[::101], product[::101]):
+        assert_same_rotation(so3.multiply(a, b)[None], c[None], atol=1e-15)
+        ref = np.roll(t3d_quat.qmult(np.roll(a, 1), np.roll(b, 1)), -1)
+        assert_same_rotation(so3.multiply(list(a), tuple(b))[None], ref[None], atol=1e-14)
+
+
+def test_multiply_broadcasts():
+    p = random_quats(3, seed=8)
+    q = random_quats(5, seed=9)
+    product = so3.multiply(p[:, None, :], q[None, :, :])
+    assert product.shape == (3, 5, 4)
+    ref = Rotation.from_quat(np.repeat(p, 5, axis=0)) * Rotation.from_quat(np.tile(q, (3, 1)))
+    assert_same_rotation(product.reshape(-1, 4), ref.as_quat())
+
+
+@pytest.mark.parametrize('n', [1, 2, 7, 512, 513, 1500])
+def test_compose_long_chains_match_scipy(n):
+    qs = random_quats(n, seed=n)
+    ref = Rotation.from_quat(qs[0])
+    for q in qs[1:]:
+        ref = ref * Rotation.from_quat(q)
+    ours = so3.compose(qs)
+    assert_same_rotation(ours[None], ref.as_quat()[None])
+    assert ours[3] >= 0.0 and abs(np.linalg.norm(ours) - 1.0) < 1e-12
+
+
+def test_compose_is_ordered_product():
+    qs = random_quats(6, seed=10)
+    ref = Rotation.from_quat(qs[0])
+    for q in qs[1:]:
+        ref = ref * Rotation.from_quat(q)
+    assert_same_rotation(so3.compose(qs)[None], ref.as_quat()[None])
+    assert_same_rotation(so3.compose(list(qs))[None], ref.as_quat()[None])
+    batch = random_quats(12, seed=11).reshape(3, 4, 4)
+    ref = (Rotation.from_quat(batch[0]) * Rotation.from_quat(batch[1])
+           * Rotation.from_quat(batch[2]))
+    assert_same_rotation(so3.compose(batch), ref.as_quat())
+    np.testing.assert_array_equal(so3.compose([]), [0.0, 0.0, 0.0, 1.0])
+    np.testing.assert_array_equal(so3.compose(np.zeros((0, 2, 4))), [[0, 0, 0, 1]] * 2)
+
+
+def test_conjugate_and_inverse():
+    q = all_quats()
+    ref = Rotation.from_quat(q).inv().as_quat()
+    for result in (so3.conjugate(q), so3.inverse(q)):
+        assert_canonical_unit(result)
+        assert_same_rotation(result, ref)
+    for row in q[::501]:
+        ref = np.roll(t3d_quat.qinverse(np.roll(row, 1)), -1)
+        assert_same_rotation(so3.inverse(row)[None], ref[None], atol=1e-14)
+
+
+def test_normalize_and_canonicalize():
+    q = all_quats()
+    unit, norm = so3.normalize(q, return_norm=True)
+    assert_canonical_unit(unit)
+    np.testing.assert_allclose(norm, np.linalg.norm(q, axis=-1), rtol=1e-15)
+    nonzero_w = q[:, 3] != 0.0
+    expected = q / norm[:, None] * np.where(q[:, 3:] < 0, -1, 1)
+    np.testing.assert_allclose(unit[nonzero_w], expected[nonzero_w], atol=1e-15)
+    np.testing.assert_allclose(so3.canonicalize(q), unit, atol=0)
+    np.testing.assert_array_equal(so3.canonicalize([0.0, -1.0, 0.0, 0.0]), [0, 1, 0, 0])
+    np.testing.assert_array_equal(so3.canonicalize([0.0, 0.0, -3.0, -0.0]), [0, 0, 1, 0])
+    np.testing.assert_array_equal(so3.normalize([-1.0, 2.0, 0.0, 0.0]) * math.sqrt(5),
+                                  [1.0, -2.0, 0.0, 0.0])
+
+
+def test_rotate_matches_scipy():
+    q = all_quats()
+    v = np.random.default_rng(12).normal(size=(len(q), 3))
+    np.testing.assert_allclose(so3.rotate(q, v), Rotation.from_quat(q).apply(v), atol=1e-13)
+    np.testing.assert_allclose(so3.rotate(q[0], v[:3]), Rotation.from_quat(q[0]).apply(v[:3]),
+                               atol=1e-14)
