@@ -87,8 +87,9 @@ def request_pools(seed=5):
             t['quaternion_to_euler'].Request(quaternion=_quat(p), axes='sxyz'))
         add['euler_to_quaternion'](t['euler_to_quaternion'].Request(
             angles=rng.uniform(-1.5, 1.5, 3), axes='sxyz'))
+        chain = 2 + len(pools['compose_orientations']) % 7  # 2 .. 8 orientations
         add['compose_orientations'](t['compose_orientations'].Request(
-            orientations=[_quat(r) for r in so3.sample_uniform(3, rng)]))
+            orientations=[_quat(r) for r in so3.sample_uniform(chain, rng)]))
         add['orientation_distance'](t['orientation_distance'].Request(a=_quat(p), b=_quat(q)))
         add['interpolate_orientations'](
             t['interpolate_orientations'].Request(a=_quat(p), b=_quat(q), steps=10))
@@ -376,6 +377,7 @@ def run(quick=False, log=print):
             pools = request_pools()
             results['latency'], results['failures'] = latencies(
                 client, pools, rounds, per_round, log)
+            results['per_round'] = per_round
             results['sampling'] = sampling(client, node.pid, counts, repeats, log)
             results['large_lists'] = large_lists(client, repeats=2 if quick else 3, log=log)
             tp = {}

@@ -77,6 +77,44 @@ def test_compose_is_ordered_product():
     np.testing.assert_array_equal(so3.compose(np.zeros((0, 2, 4))), [[0, 0, 0, 1]] * 2)
 
 
+@pytest.mark.parametrize('n', [1, 2, 4, 15, 16, 17])
+def test_compose_of_a_few_rotations_in_every_input_form(n):
+    """The float path for a few rotations (lists, tuples, arrays, ints) and the array path."""
+    qs = random_quats(n, seed=30 + n)
+    ref = Rotation.from_quat(qs[0])
+    for q in qs[1:]:
+        ref = ref * Rotation.from_quat(q)
+    for form in (qs, list(qs), [tuple(q) for q in qs], [list(q) for q in qs]):
+        ours = so3.compose(form)
+        assert ours.shape == (4,)
+        assert_same_rotation(ours[None], ref.as_quat()[None])
+        assert_canonical_unit(ours[None])
+    half_turns = [[0, 0, 1, 0]] * n  # ints; the product is +-identity or the half turn
+    expected = [0.0, 0.0, 1.0, 0.0] if n % 2 else [0.0, 0.0, 0.0, 1.0]
+    np.testing.assert_array_equal(so3.compose(half_turns), expected)
+    with pytest.raises(ValueError, match=r'qs\[1\]|`qs`'):
+        so3.compose([qs[0], [0.0, 0.0, 0.0, 0.0]] + list(qs[1:]))
+    with pytest.raises(ValueError, match='finite'):
+        so3.compose([qs[0], [np.nan, 0.0, 0.0, 1.0]])
+
+
+@pytest.mark.parametrize('n', [1, 3, 16, 17])
+def test_normalize_of_a_few_rotations_in_every_input_form(n):
+    qs = random_quats(n, seed=50 + n)
+    qs[0] *= 1e-250  # extreme norms take the scaled path inside the float path too
+    expected_norm = np.array([math.hypot(*q) for q in qs])
+    expected = qs / expected_norm[:, None]
+    expected *= np.where(expected[:, 3] < 0.0, -1.0, 1.0)[:, None]
+    for form in (qs, list(qs), [tuple(q) for q in qs]):
+        unit, norm = so3.normalize(form, return_norm=True)
+        assert unit.shape == (n, 4) and norm.shape == (n,)
+        np.testing.assert_allclose(unit, expected, rtol=0, atol=4e-16)
+        np.testing.assert_allclose(norm, expected_norm, rtol=4e-16, atol=0)
+        np.testing.assert_array_equal(so3.normalize(form), unit)
+    with pytest.raises(ValueError, match='non-zero norm'):
+        so3.normalize([[0.0, 0.0, 0.0, 0.0]] * n)
+
+
 def test_conjugate_and_inverse():
     q = all_quats()
     ref = Rotation.from_quat(q).inv().as_quat()

@@ -135,12 +135,23 @@ def _float_columns(values):
 
 
 def _float_split_norm(values, sign=1.0):
-    """Float version of :func:`_split_norm` (zero or extreme: via the array one)."""
+    """Float version of :func:`_split_norm` for finite values (zero: via the array one)."""
     result = _direct_unit(_FLOAT_OPS, values, sign)
-    if result is None:
+    if result is not None:
+        return result
+    maxabs = max(map(abs, values))
+    if not maxabs:
         unit, norm = _split_norm(np.array(values), sign)
         return unit.tolist(), float(norm)
-    return result
+    # Extreme magnitudes: scaled by a power of two as in _split_norm, then the same float
+    # formula, so the result is exactly that of any unscaled multiple.
+    exponent = math.frexp(maxabs)[1]
+    unit, scaled_norm = _direct_unit(
+        _FLOAT_OPS, [math.ldexp(v, -exponent) for v in values], sign)
+    try:
+        return unit, math.ldexp(scaled_norm, exponent)
+    except OverflowError:
+        return unit, math.inf
 
 
 def _float_gram(m):

@@ -42,6 +42,25 @@ def _hamilton(p, q):
             pw * qw - (px * qx + py * qy + pz * qz))
 
 
+# Up to this many quaternions given one by one (a list or an (n, 4) array), normalize() and
+# compose() validate and normalize them in plain floats: cheaper than one array pass for a few.
+_FLOAT_ROWS_MAX = 16
+
+
+def _short_float_rows(qs):
+    """Return a short sequence or (n, 4) array of valid quaternions as lists of floats, or None."""
+    if type(qs) is np.ndarray:
+        if qs.ndim != 2 or qs.shape[1] != 4 or qs.dtype.kind not in 'iuf':
+            return None
+        qs = qs.tolist()
+    elif type(qs) not in (list, tuple):
+        return None
+    if not 0 < len(qs) <= _FLOAT_ROWS_MAX:
+        return None
+    rows = [_single_floats(q, 4) for q in qs]
+    return None if any(row is None for row in rows) else rows
+
+
 def normalize(q, return_norm=False):
     """
     Return the canonical unit quaternion of the same rotation as `q`.
@@ -78,6 +97,11 @@ def normalize(q, return_norm=False):
         unit, norm = _float_split_norm(single)
         unit = np.array(_canonical_floats(unit))
         return (unit, np.float64(norm)) if return_norm else unit
+    rows = _short_float_rows(q)
+    if rows is not None:
+        units, norms = zip(*map(_float_split_norm, rows))
+        unit = np.array(list(map(_canonical_floats, units)))
+        return (unit, np.array(norms)) if return_norm else unit
     return _unit_quat(q, 'q', return_norm=return_norm)
 
 
@@ -222,6 +246,13 @@ def compose(qs):
        (composition of rotations is the quaternion product).
 
     """
+    rows = _short_float_rows(qs)
+    if rows is not None:
+        # A few single rotations (the common service request): all in plain floats.
+        product = _float_split_norm(rows[0])[0]
+        for row in rows[1:]:
+            product = _hamilton(product, _float_split_norm(row)[0])
+        return np.array(_canonical_unit_floats(list(product)))
     if isinstance(qs, np.ndarray):
         items = _as_array(qs, 'qs', (4,))
     else:
