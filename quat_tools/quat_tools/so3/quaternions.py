@@ -52,11 +52,12 @@ def _short_float_rows(qs):
     if type(qs) is np.ndarray:
         if qs.ndim != 2 or qs.shape[1] != 4 or qs.dtype.kind not in 'iuf':
             return None
-        qs = qs.tolist()
     elif type(qs) not in (list, tuple):
         return None
     if not 0 < len(qs) <= _FLOAT_ROWS_MAX:
         return None
+    if type(qs) is np.ndarray:
+        qs = qs.tolist()
     rows = [_single_floats(q, 4) for q in qs]
     return None if any(row is None for row in rows) else rows
 
