@@ -23,7 +23,10 @@ Options (to find where a difference comes from): ``--name NAME`` (default bench_
 ``--extra-services N`` adds N idle SetBool services (the quat_tools node has 14 services, and
 rclpy's executor rebuilds its wait set from every entity on every wake-up); ``--typed`` also
 serves ``~/quaternion_to_matrix`` with the quat_tools type and a constant answer, to show what
-the message type alone costs over SetBool.
+the message type alone costs over SetBool; ``--compact N`` also serves ``~/sample_orientations``
+with the quat_tools type, answering every request with the same ready-made QuaternionArray of N
+orientations (the transport floor of a compact SampleOrientations call: rclpy's conversion and
+serialization, DDS, the client's deserialization; no sampling, no filling).
 """
 
 import argparse
@@ -41,7 +44,7 @@ SERVICE = f'/{NODE_NAME}/set_bool'
 class FloorNode(Node):
     """Answer SetBool with ``success = data``."""
 
-    def __init__(self, name=NODE_NAME, extra_services=0, typed=False):
+    def __init__(self, name=NODE_NAME, extra_services=0, typed=False, compact=0):
         super().__init__(name)
         self.create_service(SetBool, '~/set_bool', self._set_bool)
         for i in range(extra_services):
@@ -49,6 +52,16 @@ class FloorNode(Node):
         if typed:
             from quat_tools_interfaces.srv import QuaternionToMatrix
             self.create_service(QuaternionToMatrix, '~/quaternion_to_matrix', self._constant)
+        if compact:
+            from quat_tools import messages, so3
+            from quat_tools_interfaces.srv import SampleOrientations
+            self._ready = SampleOrientations.Response(success=True)
+            self._ready.quaternions = messages.quats_to_array_msg(
+                so3.sample_uniform(compact, 1), 'map')
+            self.create_service(SampleOrientations, '~/sample_orientations', self._ready_made)
+
+    def _ready_made(self, request, response):
+        return self._ready
 
     @staticmethod
     def _constant(request, response):
@@ -68,8 +81,9 @@ def main(argv=None):
     parser.add_argument('--name', default=NODE_NAME)
     parser.add_argument('--extra-services', type=int, default=0)
     parser.add_argument('--typed', action='store_true')
+    parser.add_argument('--compact', type=int, default=0)
     args = parser.parse_args(rclpy.utilities.remove_ros_args(argv or sys.argv)[1:])
-    spin_node(lambda: FloorNode(args.name, args.extra_services, args.typed))
+    spin_node(lambda: FloorNode(args.name, args.extra_services, args.typed, args.compact))
 
 
 if __name__ == '__main__':

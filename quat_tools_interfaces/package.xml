@@ -3,7 +3,7 @@
 <package format="3">
   <name>quat_tools_interfaces</name>
   <version>0.1.0</version>
-  <description>Service definitions of the quat_tools rotation-utility node.</description>
+  <description>Service and message definitions of the quat_tools rotation-utility node.</description>
   <maintainer email="maintainers@quat-tools.dev">quat_tools maintainers</maintainer>
   <license>Apache-2.0</license>
 
@@ -11,6 +11,7 @@
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
 
   <depend>geometry_msgs</depend>
+  <depend>std_msgs</depend>
 
   <exec_depend>rosidl_default_runtime</exec_depend>
 

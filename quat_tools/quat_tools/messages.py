@@ -18,12 +18,26 @@ Conversions between ROS messages and the numpy arrays of :mod:`quat_tools.so3`.
 Quaternion arrays are ``[x, y, z, w]`` like ``geometry_msgs/Quaternion``; vectors are
 ``[x, y, z]``; matrices travel as ``float64[9]`` in row-major order. Nothing here validates
 values: that is the job of :mod:`quat_tools.so3`.
+
+Large sets have two zero-copy forms besides the message objects:
+
+* ``quat_tools_interfaces/QuaternionArray`` objects: :func:`quats_to_array_msg` fills the
+  ``float64[]`` field with one memory copy, :func:`quats_from_array_msg` views it as (n, 4).
+* Serialized CDR bytes of a ``PoseArray`` or ``QuaternionArray`` (what ``Publisher.publish``
+  accepts and a ``raw=True`` subscription receives): :func:`pose_array_cdr` and
+  :func:`quaternion_array_cdr` write them with numpy, :func:`pose_array_view` and
+  :func:`quaternion_array_view` read them as arrays. The bytes are exactly those of
+  ``rclpy.serialization.serialize_message`` (little-endian plain CDR, the encoding of ROS 2 RMWs).
 """
 
+import array
 import gc
+import struct
 
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Pose, PoseArray, Quaternion, Vector3
 import numpy as np
+from quat_tools_interfaces.msg import QuaternionArray
 
 
 def quat_tuple_from_msg(msg):
@@ -151,3 +165,143 @@ def quats_to_pose_array(quats, frame_id, stamp):
         if collecting:
             gc.enable()
     return poses
+
+
+# ---------------------------------------------------------------- compact form (QuaternionArray)
+
+def float64_field(values):
+    """
+    Return a flat float64 array as the ``array.array('d')`` a ``float64[]`` field stores.
+
+    One memory copy (``array.array('d', [0.0]) * n`` then a numpy copy into its buffer): the
+    fastest of the ways measured in bench/bench_sets.py; assigning the ndarray to the field
+    converts element by element instead (about 30x slower for 4e6 values).
+    """
+    flat = np.ascontiguousarray(values, dtype=float).reshape(-1)
+    field = array.array('d', [0.0]) * flat.size
+    if flat.size:
+        np.frombuffer(field, dtype=float)[:] = flat
+    return field
+
+
+def quats_to_array_msg(quats, frame_id='', stamp=None):
+    """Return orientations of shape (n, 4) as a ``QuaternionArray`` (row-major ``xyzw``)."""
+    msg = QuaternionArray()
+    msg.header.frame_id = frame_id
+    if stamp is not None:
+        msg.header.stamp = stamp
+    msg.xyzw = float64_field(quats)
+    return msg
+
+
+def quats_from_array_msg(msg):
+    """
+    Return the ``xyzw`` of a ``QuaternionArray`` as an (n, 4) array, without a copy.
+
+    The array shares memory with the message (writable). Raises ``ValueError`` when the length
+    is not a multiple of 4.
+    """
+    values = np.frombuffer(msg.xyzw, dtype=float) if len(msg.xyzw) else np.empty(0)
+    if values.size % 4:
+        raise ValueError(f'xyzw has {values.size} values, not a multiple of 4')
+    return values.reshape(-1, 4)
+
+
+# ---------------------------------------------------------------- CDR bytes of the large sets
+
+# Encapsulation of little-endian plain CDR (XCDR1), as rclpy's serialize_message writes it.
+_CDR_LE = b'\x00\x01\x00\x00'
+# CDR aligns each primitive to its size, counted from the end of the 4-byte encapsulation.
+_ORIGIN = len(_CDR_LE)
+
+
+def _pad(offset, alignment):
+    return offset + (-(offset - _ORIGIN) % alignment)
+
+
+def _stamped_prefix(frame_id, stamp, count):
+    """Return the CDR bytes up to the float64 data of ``Header header`` + ``T[count]``."""
+    name = frame_id.encode() + b'\x00'
+    head = _CDR_LE + struct.pack('<iII', stamp.sec, stamp.nanosec, len(name)) + name
+    head += bytes(_pad(len(head), 4) - len(head)) + struct.pack('<I', count)
+    if not count:  # CDR pads before an element only: an empty sequence ends here
+        return head
+    return head + bytes(_pad(len(head), 8) - len(head))
+
+
+def _stamped_doubles_cdr(frame_id, stamp, count, rows, columns, fill):
+    """
+    Return the CDR bytes of a header, a sequence length ``count`` and rows x columns doubles.
+
+    ``fill(view)`` writes the (rows, columns) float64 view of the zeroed data in place. The
+    buffer is allocated 4 bytes early so that the data (at an offset of 4 mod 8 in the bytes)
+    is 8-byte aligned in memory while it is written.
+    """
+    prefix = _stamped_prefix(frame_id, stamp or Time(), count)
+    size = len(prefix) + 8 * rows * columns
+    buffer = np.zeros(size + 4, dtype=np.uint8)
+    body = buffer[4:]
+    body[:len(prefix)] = np.frombuffer(prefix, dtype=np.uint8)
+    fill(body[len(prefix):].view(np.float64).reshape(rows, columns))
+    return body.tobytes()
+
+
+def pose_array_cdr(quats, frame_id, stamp):
+    """
+    Return the serialized ``geometry_msgs/PoseArray`` of orientations (n, 4) at the origin.
+
+    Equal byte for byte to ``serialize_message(quats_to_pose_array(quats, frame_id, stamp))``,
+    without creating n ``Pose`` objects; ``Publisher.publish`` accepts these bytes.
+    """
+    quats = np.asarray(quats, dtype=float).reshape(-1, 4)
+
+    def fill(poses):
+        poses[:, 3:] = quats  # positions stay zero
+    return _stamped_doubles_cdr(frame_id, stamp, len(quats), len(quats), 7, fill)
+
+
+def quaternion_array_cdr(quats, frame_id, stamp):
+    """Return the serialized ``QuaternionArray`` of orientations (n, 4) (see pose_array_cdr)."""
+    quats = np.asarray(quats, dtype=float).reshape(-1, 4)
+
+    def fill(values):
+        values[:] = quats
+    return _stamped_doubles_cdr(frame_id, stamp, 4 * len(quats), len(quats), 4, fill)
+
+
+def _stamped_doubles_view(data, columns, per_row):
+    """Return (header, (n, columns) float64 view) of CDR bytes laid out as _stamped_prefix."""
+    view = memoryview(data)
+    if bytes(view[:4]) != _CDR_LE:
+        raise ValueError(f'not little-endian plain CDR: encapsulation {bytes(view[:4])!r}')
+    sec, nanosec, length = struct.unpack_from('<iII', view, 4)
+    start = 16
+    frame_id = bytes(view[start:start + length - 1]).decode()
+    offset = _pad(start + length, 4)
+    (count,) = struct.unpack_from('<I', view, offset)
+    if count % per_row:
+        raise ValueError(f'sequence of {count} values, not a multiple of {per_row}')
+    rows = count // per_row
+    if not rows:
+        values = np.empty(0)
+    else:
+        values = np.frombuffer(view, dtype='<f8', count=rows * columns,
+                               offset=_pad(offset + 4, 8))
+    header = dict(frame_id=frame_id, stamp=Time(sec=sec, nanosec=nanosec))
+    return header, values.reshape(rows, columns)
+
+
+def pose_array_view(data):
+    """
+    Return (header, poses) of a serialized ``geometry_msgs/PoseArray`` without a copy.
+
+    ``data`` is what a subscription created with ``raw=True`` receives. ``header`` is a dict
+    with ``frame_id`` and ``stamp``; ``poses`` an (n, 7) read-only float64 array of rows
+    ``[px, py, pz, qx, qy, qz, qw]``, so ``poses[:, 3:]`` are the (n, 4) orientations.
+    """
+    return _stamped_doubles_view(data, 7, 1)
+
+
+def quaternion_array_view(data):
+    """Return (header, (n, 4) quaternions) of a serialized ``QuaternionArray`` (no copy)."""
+    return _stamped_doubles_view(data, 4, 4)
