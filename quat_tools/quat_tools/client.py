@@ -25,13 +25,15 @@ Example::
     node = rclpy.create_node('my_planner')
     caller = ServiceCaller(node)
     response = caller.call('quaternion_to_matrix', quaternion=Quaternion(z=1.0, w=1.0))
+    quats = caller.call_array('sample_orientations', count=1_000_000, seed=7)   # (n, 4) numpy
 """
 
 import time
 
 from rclpy.executors import SingleThreadedExecutor
 
-from quat_tools.services import NODE_NAME, SERVICE_TYPES
+from quat_tools.messages import quats_from_array_msg
+from quat_tools.services import COMPACT_RESPONSES, NODE_NAME, SERVICE_TYPES
 
 
 class ServiceCaller:
@@ -85,3 +87,16 @@ class ServiceCaller:
                 resend_at = now + resend_after_sec
             self.executor.spin_once(timeout_sec=min(deadline, resend_at) - now)
         return future.result()
+
+    def call_array(self, name, timeout_sec=60.0, **fields):
+        """
+        Call service ``name`` with ``compact: true``; return its orientations as an (n, 4) array.
+
+        For the services of ``COMPACT_RESPONSES`` (sample_orientations,
+        interpolate_orientations). The array is a view of the response's ``QuaternionArray``
+        (no copy). Raises ``ValueError`` with the node's message when it refuses the request.
+        """
+        response = self.call(name, timeout_sec=timeout_sec, compact=True, **fields)
+        if not response.success:
+            raise ValueError(f'{name}: {response.message}')
+        return quats_from_array_msg(getattr(response, COMPACT_RESPONSES[name]))

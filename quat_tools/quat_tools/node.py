@@ -36,14 +36,18 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from geometry_msgs.msg import PoseArray
+from quat_tools_interfaces.msg import QuaternionArray
 from rcl_interfaces.msg import (
     FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult)
 
 from quat_tools import messages, so3
-from quat_tools.services import SAMPLES_QOS, SAMPLES_TOPIC, SERVICE_TYPES
+from quat_tools.publication import SetPublisher
+from quat_tools.services import (
+    QUATERNIONS_QOS, QUATERNIONS_TOPIC, SAMPLES_QOS, SAMPLES_TOPIC, SERVICE_TYPES)
 
 SAMPLING_METHODS = ('random', 'super_fibonacci')
 MAX_SAMPLE_COUNT_LIMIT = 1_000_000
+MAX_COMPACT_COUNT_LIMIT = 10_000_000
 # Quaternions shorter than this are refused as zero: their direction is noise, not intent.
 ZERO_NORM = 1e-12
 
@@ -76,6 +80,9 @@ PARAMETERS = {
     'max_sample_count': (100_000, _integer(
         'Largest count of a SampleOrientations request, sample_count, and any list in a '
         'request', 1, MAX_SAMPLE_COUNT_LIMIT)),
+    'max_compact_count': (1_000_000, _integer(
+        'Largest number of orientations in a compact (QuaternionArray) request or response',
+        1, MAX_COMPACT_COUNT_LIMIT)),
     'matrix_tolerance': (1e-3, _floating(
         'Largest |R^T R - I| entry accepted from an input matrix unless project_to_nearest',
         0.0, 1.0)),
@@ -95,6 +102,7 @@ class Settings:
     seed: int
     publish_period: float
     max_sample_count: int
+    max_compact_count: int
     matrix_tolerance: float
     quaternion_norm_tolerance: float
 
@@ -130,17 +138,27 @@ class QuatToolsNode(Node):
 
         self._samples_publisher = self.create_publisher(
             PoseArray, '~/' + SAMPLES_TOPIC, SAMPLES_QOS)
+        self._quaternions_publisher = self.create_publisher(
+            QuaternionArray, '~/' + QUATERNIONS_TOPIC, QUATERNIONS_QOS)
+        self._sets = SetPublisher(self._samples_publisher, self._quaternions_publisher,
+                                  self._configured_set, self.get_logger().error)
         # The handler of service `name` is the method `_name`.
         for name, srv_type in SERVICE_TYPES.items():
             self.create_service(
                 srv_type, '~/' + name, self._serve(name, srv_type, getattr(self, '_' + name)))
 
-        self._publish_configured_samples()
+        self._sets.publish(*self._configured_set())
         self._restart_timer()
         self.get_logger().info(
             f'offering {len(SERVICE_TYPES)} services under {self.get_fully_qualified_name()}/'
             f' ({", ".join(SERVICE_TYPES)}); publishing {self._samples_publisher.topic_name} '
-            f'(latched); parameters: {self._describe_settings()}')
+            f'and {self._quaternions_publisher.topic_name} (latched); parameters: '
+            f'{self._describe_settings()}')
+
+    def destroy_node(self):
+        """Stop the publication worker, then destroy the node."""
+        self._sets.close()
+        return super().destroy_node()
 
     # ---------------------------------------------------------------- the one request wrapper
 
@@ -183,13 +201,33 @@ class QuatToolsNode(Node):
             notes.append(f'`{field}` had norm {norm:.9g}; normalized')
         return unit
 
-    def _quaternion_list(self, msgs, field, notes):
-        """Return the unit quaternions of a list field, shape (n, 4); n >= 1."""
-        self._check_length(field, len(msgs))
-        unit, norm = self._normalized(messages.quats_from_msgs(msgs), field)
+    def _orientations(self, request, list_field, array_field, notes):
+        """
+        Return the unit quaternions of a list field or of its compact alternative, (n, 4).
+
+        The list (``geometry_msgs/Quaternion[]``, at most max_sample_count) and the
+        ``QuaternionArray`` (at most max_compact_count) are alternatives: giving both is refused.
+        """
+        listed, packed = getattr(request, list_field), getattr(request, array_field).xyzw
+        if len(packed) and len(listed):
+            raise ValueError(f'give `{list_field}` ({len(listed)} orientations) or '
+                             f'`{array_field}` ({len(packed)} values), not both')
+        if not len(packed):
+            self._check_length(list_field, len(listed))
+            return self._unit_rows(messages.quats_from_msgs(listed), list_field, notes)
+        if len(packed) % 4:
+            raise ValueError(f'`{array_field}.xyzw` has {len(packed)} values, not a multiple '
+                             f'of 4 (rows x, y, z, w); {len(packed) % 4} left over')
+        self._check_length(array_field, len(packed) // 4, 'max_compact_count')
+        return self._unit_rows(messages.quats_from_array_msg(getattr(request, array_field)),
+                               array_field, notes)
+
+    def _unit_rows(self, quats, field, notes):
+        """Return the rows (n, 4) normalized, noting those that were not unit."""
+        unit, norm = self._normalized(quats, field)
         off = np.abs(norm - 1.0) > self.settings.quaternion_norm_tolerance
         if off.any():
-            notes.append(f'{np.count_nonzero(off)} of {len(msgs)} `{field}` were not unit '
+            notes.append(f'{np.count_nonzero(off)} of {len(quats)} `{field}` were not unit '
                          f'(norms {norm.min():.9g} .. {norm.max():.9g}); normalized')
         return unit
 
@@ -202,16 +240,19 @@ class QuatToolsNode(Node):
             raise ValueError(f'`{field}`: {error}') from None
         smallest = float(np.min(norm)) if np.ndim(norm) else float(norm)
         if smallest < ZERO_NORM:
-            raise ValueError(f'`{field}` is a zero quaternion: norm {smallest:.3g} < '
+            where = ''
+            if np.ndim(norm):
+                where = f' at index {int(np.flatnonzero(norm < ZERO_NORM)[0])}'
+            raise ValueError(f'`{field}` has a zero quaternion{where}: norm {smallest:.3g} < '
                              f'{ZERO_NORM:g}')
         return unit, norm
 
-    def _check_length(self, field, length):
+    def _check_length(self, field, length, limit='max_sample_count'):
         if length == 0:
             raise ValueError(f'`{field}` is empty; give at least one orientation')
-        if length > self.settings.max_sample_count:
-            raise ValueError(f'`{field}` has {length} elements, more than max_sample_count '
-                             f'{self.settings.max_sample_count}')
+        if length > getattr(self.settings, limit):
+            raise ValueError(f'`{field}` has {length} elements, more than {limit} '
+                             f'{getattr(self.settings, limit)}')
 
     def _matrix(self, request, response, notes):
         """Return the quaternion of a request's matrix, filling orthogonality_error."""
@@ -283,7 +324,7 @@ class QuatToolsNode(Node):
         response.quaternion = messages.quat_to_msg(so3.euler_to_quat(angles, self._axes(request)))
 
     def _compose_orientations(self, request, response, notes):
-        quats = self._quaternion_list(request.orientations, 'orientations', notes)
+        quats = self._orientations(request, 'orientations', 'orientations_array', notes)
         response.orientation = messages.quat_to_msg(so3.compose(quats))
 
     def _orientation_distance(self, request, response, notes):
@@ -296,7 +337,8 @@ class QuatToolsNode(Node):
         if method not in SAMPLING_METHODS:
             raise ValueError(f'`method` {reprlib.repr(method)} is unknown; use one of '
                              f'{", ".join(SAMPLING_METHODS)} (empty = random)')
-        self._check_count('count', request.count)
+        limit = self._count_limit(request.compact)
+        self._check_count('count', request.count, limit)
         max_angle = request.max_angle
         if not 0.0 <= max_angle <= math.pi:  # also refuses NaN
             raise ValueError(f'`max_angle` must be in [0, pi], got {max_angle!r}')
@@ -307,34 +349,44 @@ class QuatToolsNode(Node):
             center = self._quaternion(request.center, 'center', notes)
         rng = np.random.default_rng(self._seed_or_none(request.seed))
         quats = self._sample(request.count, method, rng, center, max_angle)
-        response.poses = self._pose_array(quats)
+        frame_id, stamp = self.settings.frame_id, self.get_clock().now().to_msg()
+        if request.compact:
+            response.quaternions = messages.quats_to_array_msg(quats, frame_id, stamp)
+        else:
+            response.poses = messages.quats_to_pose_array(quats, frame_id, stamp)
         if request.publish:
-            self._samples_publisher.publish(response.poses)
+            self._sets.publish(quats, frame_id, stamp, poses=not request.compact,
+                               quaternions=request.compact)
 
     def _interpolate_orientations(self, request, response, notes):
         a = self._quaternion(request.a, 'a', notes)
         b = self._quaternion(request.b, 'b', notes)
         steps, max_step = request.steps, request.max_step_angle
+        limit = self._count_limit(request.compact)
         if steps > 0 and max_step != 0.0:
             raise ValueError(f'give `steps` ({steps}) or `max_step_angle` ({max_step!r}), '
                              'not both')
         if steps > 0:
-            self._check_count('steps', steps + 1)
+            self._check_count('steps', steps + 1, limit)
             path = so3.interpolate(a, b, n=steps + 1)
         else:
             if not max_step > 0.0 or not math.isfinite(max_step):
                 raise ValueError('give `steps` > 0 or a finite `max_step_angle` > 0, got steps '
                                  f'{steps} and max_step_angle {max_step!r}')
             steps_needed = float(so3.distance(a, b)) / max_step  # inf for a subnormal step
-            if steps_needed > self.settings.max_sample_count:
+            if steps_needed > getattr(self.settings, limit):
                 raise ValueError(f'`max_step_angle` {max_step!r} needs {steps_needed:.3g} steps, '
-                                 f'more than max_sample_count {self.settings.max_sample_count}')
-            self._check_count('steps', math.ceil(steps_needed) + 1)
+                                 f'more than {limit} {getattr(self.settings, limit)}')
+            self._check_count('steps', math.ceil(steps_needed) + 1, limit)
             path = so3.interpolate(a, b, max_step=max_step)
-        response.orientations = messages.quats_to_msgs(path)
+        if request.compact:
+            response.orientations_array = messages.quats_to_array_msg(
+                path, self.settings.frame_id, self.get_clock().now().to_msg())
+        else:
+            response.orientations = messages.quats_to_msgs(path)
 
     def _average_orientations(self, request, response, notes):
-        quats = self._quaternion_list(request.orientations, 'orientations', notes)
+        quats = self._orientations(request, 'orientations', 'orientations_array', notes)
         weights = None
         if len(request.weights):
             weights = np.asarray(request.weights, dtype=float)
@@ -342,16 +394,22 @@ class QuatToolsNode(Node):
 
     def _nearest_orientation(self, request, response, notes):
         query = self._quaternion(request.query, 'query', notes)
-        candidates = self._quaternion_list(request.candidates, 'candidates', notes)
+        candidates = self._orientations(request, 'candidates', 'candidates_array', notes)
         index, angle, angles = so3.nearest(query, candidates)
-        response.index, response.angle, response.angles = int(index), float(angle), angles
+        response.index, response.angle = int(index), float(angle)
+        response.angles = messages.float64_field(angles)
 
     # ---------------------------------------------------------------- sampling and the topic
 
-    def _check_count(self, field, count):
-        if count < 1 or count > self.settings.max_sample_count:
-            raise ValueError(f'`{field}` must be in 1 .. max_sample_count '
-                             f'{self.settings.max_sample_count}, got {count}')
+    @staticmethod
+    def _count_limit(compact):
+        """Return the name of the parameter that limits a response's length."""
+        return 'max_compact_count' if compact else 'max_sample_count'
+
+    def _check_count(self, field, count, limit='max_sample_count'):
+        if count < 1 or count > getattr(self.settings, limit):
+            raise ValueError(f'`{field}` must be in 1 .. {limit} '
+                             f'{getattr(self.settings, limit)}, got {count}')
 
     @staticmethod
     def _sample(count, method, rng, center=None, max_angle=0.0):
@@ -365,15 +423,20 @@ class QuatToolsNode(Node):
     def _seed_or_none(seed):
         return seed if seed >= 0 else None
 
-    def _pose_array(self, quats):
-        return messages.quats_to_pose_array(
-            quats, self.settings.frame_id, self.get_clock().now().to_msg())
-
-    def _publish_configured_samples(self):
-        """Publish a fresh draw of sample_count orientations from the node's own stream."""
+    def _configured_set(self):
+        """Return a fresh draw of sample_count orientations, frame_id and stamp (the topics')."""
         settings = self.settings
         quats = self._sample(settings.sample_count, settings.sampling_method, self._rng)
-        self._samples_publisher.publish(self._pose_array(quats))
+        return quats, settings.frame_id, self.get_clock().now().to_msg()
+
+    def _on_publish_tick(self):
+        """Wake the publication worker; warn when it is still busy with the previous set."""
+        if not self._sets.request_set():
+            self.get_logger().warn(
+                f'publish_period {self.settings.publish_period:g} s is shorter than building '
+                f'and publishing a set of sample_count {self.settings.sample_count} takes '
+                f'({self._sets.busy_seconds():.3f} s): skipped {self._sets.skipped_ticks} '
+                'ticks so far', throttle_duration_sec=5.0)
 
     def _restart_timer(self):
         if self._publish_timer is not None:
@@ -381,7 +444,7 @@ class QuatToolsNode(Node):
             self._publish_timer = None
         if self.settings.publish_period > 0.0:
             self._publish_timer = self.create_timer(
-                self.settings.publish_period, self._publish_configured_samples)
+                self.settings.publish_period, self._on_publish_tick)
 
     # ---------------------------------------------------------------- parameters
 

@@ -14,7 +14,7 @@
 
 
 """
-The node's ROS interface in one place: service names and types, the topic and its QoS.
+The node's ROS interface in one place: service names and types, the topics and their QoS.
 
 Used by the node (:mod:`quat_tools.node`) and by clients (:mod:`quat_tools.client`), so the two
 can never disagree. Names are private to the node: ``~/quaternion_to_matrix`` is
@@ -43,6 +43,12 @@ SERVICE_TYPES = {
     'nearest_orientation': srv.NearestOrientation,
 }
 
+# Services that answer in compact form with `compact: true`: name -> QuaternionArray field.
+COMPACT_RESPONSES = {
+    'sample_orientations': 'quaternions',
+    'interpolate_orientations': 'orientations_array',
+}
+
 SAMPLES_TOPIC = 'sampled_orientations'
 
 # Reliable and latched (transient local, depth 1): a planner that subscribes late still gets
@@ -50,3 +56,7 @@ SAMPLES_TOPIC = 'sampled_orientations'
 SAMPLES_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=1,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# The same sets in compact form (quat_tools_interfaces/QuaternionArray), with the same QoS.
+QUATERNIONS_TOPIC = 'sampled_quaternions'
+QUATERNIONS_QOS = SAMPLES_QOS
