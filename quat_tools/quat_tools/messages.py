@@ -219,17 +219,22 @@ def _pad(offset, alignment):
     return offset + (-(offset - _ORIGIN) % alignment)
 
 
-def _stamped_prefix(frame_id, stamp, count):
-    """Return the CDR bytes up to the float64 data of ``Header header`` + ``T[count]``."""
+def _stamped_prefix(frame_id, stamp, count, primitive):
+    """
+    Return the CDR bytes up to the float64 data of ``Header header`` + ``T[count]``.
+
+    A sequence of float64 (``primitive``) is aligned to 8 even when empty; a sequence of
+    messages (``Pose``) only before its first element, as rclpy's serializer does.
+    """
     name = frame_id.encode() + b'\x00'
     head = _CDR_LE + struct.pack('<iII', stamp.sec, stamp.nanosec, len(name)) + name
     head += bytes(_pad(len(head), 4) - len(head)) + struct.pack('<I', count)
-    if not count:  # CDR pads before an element only: an empty sequence ends here
+    if not count and not primitive:
         return head
     return head + bytes(_pad(len(head), 8) - len(head))
 
 
-def _stamped_doubles_cdr(frame_id, stamp, count, rows, columns, fill):
+def _stamped_doubles_cdr(frame_id, stamp, count, rows, columns, fill, primitive):
     """
     Return the CDR bytes of a header, a sequence length ``count`` and rows x columns doubles.
 
@@ -237,7 +242,7 @@ def _stamped_doubles_cdr(frame_id, stamp, count, rows, columns, fill):
     buffer is allocated 4 bytes early so that the data (at an offset of 4 mod 8 in the bytes)
     is 8-byte aligned in memory while it is written.
     """
-    prefix = _stamped_prefix(frame_id, stamp or Time(), count)
+    prefix = _stamped_prefix(frame_id, stamp or Time(), count, primitive)
     size = len(prefix) + 8 * rows * columns
     buffer = np.zeros(size + 4, dtype=np.uint8)
     body = buffer[4:]
@@ -257,7 +262,7 @@ def pose_array_cdr(quats, frame_id, stamp):
 
     def fill(poses):
         poses[:, 3:] = quats  # positions stay zero
-    return _stamped_doubles_cdr(frame_id, stamp, len(quats), len(quats), 7, fill)
+    return _stamped_doubles_cdr(frame_id, stamp, len(quats), len(quats), 7, fill, False)
 
 
 def quaternion_array_cdr(quats, frame_id, stamp):
@@ -266,7 +271,7 @@ def quaternion_array_cdr(quats, frame_id, stamp):
 
     def fill(values):
         values[:] = quats
-    return _stamped_doubles_cdr(frame_id, stamp, 4 * len(quats), len(quats), 4, fill)
+    return _stamped_doubles_cdr(frame_id, stamp, 4 * len(quats), len(quats), 4, fill, True)
 
 
 def _stamped_doubles_view(data, columns, per_row):

@@ -29,6 +29,7 @@ import os
 import reprlib
 import signal
 import threading
+import time
 
 import numpy as np
 import rclpy
@@ -48,6 +49,8 @@ from quat_tools.services import (
 SAMPLING_METHODS = ('random', 'super_fibonacci')
 MAX_SAMPLE_COUNT_LIMIT = 1_000_000
 MAX_COMPACT_COUNT_LIMIT = 10_000_000
+# Shortest time between two warnings that publish_period is shorter than a set's build (s).
+SLOW_SET_WARNING_PERIOD = 5.0
 # Quaternions shorter than this are refused as zero: their direction is noise, not intent.
 ZERO_NORM = 1e-12
 
@@ -133,6 +136,7 @@ class QuatToolsNode(Node):
             raise ValueError('invalid parameters: ' + '; '.join(problems))
         self._rng = np.random.default_rng(self._seed_or_none(self.settings.seed))
         self._publish_timer = None
+        self._slow_set_warned_at = -math.inf
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
 
@@ -242,7 +246,7 @@ class QuatToolsNode(Node):
         if smallest < ZERO_NORM:
             where = ''
             if np.ndim(norm):
-                where = f' at index {int(np.flatnonzero(norm < ZERO_NORM)[0])}'
+                where = f' at index ({int(np.flatnonzero(norm < ZERO_NORM)[0])},)'
             raise ValueError(f'`{field}` has a zero quaternion{where}: norm {smallest:.3g} < '
                              f'{ZERO_NORM:g}')
         return unit, norm
@@ -431,12 +435,15 @@ class QuatToolsNode(Node):
 
     def _on_publish_tick(self):
         """Wake the publication worker; warn when it is still busy with the previous set."""
-        if not self._sets.request_set():
+        now = time.monotonic()
+        if (not self._sets.request_set()
+                and now - self._slow_set_warned_at >= SLOW_SET_WARNING_PERIOD):
+            self._slow_set_warned_at = now  # the first at once, then one per period
             self.get_logger().warn(
                 f'publish_period {self.settings.publish_period:g} s is shorter than building '
                 f'and publishing a set of sample_count {self.settings.sample_count} takes '
-                f'({self._sets.busy_seconds():.3f} s): skipped {self._sets.skipped_ticks} '
-                'ticks so far', throttle_duration_sec=5.0)
+                f'({self._sets.busy_seconds():.3f} s so far): skipped '
+                f'{self._sets.skipped_ticks} ticks since start-up')
 
     def _restart_timer(self):
         if self._publish_timer is not None:
