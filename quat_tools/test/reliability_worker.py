@@ -32,6 +32,7 @@ killed (bounded by ``--duration``). Every loop is bounded in count and time.
 """
 
 import argparse
+import array
 from dataclasses import dataclass, field
 from functools import reduce
 import hashlib
@@ -44,12 +45,20 @@ import time
 from geometry_msgs.msg import Quaternion, Vector3
 import numpy as np
 from oracle import ALL_TF_AXES, from_msg, to_msg, vec_from_msg, vec_msg
+from quat_tools_interfaces.msg import QuaternionArray
 from scipy.spatial.transform import Rotation, Slerp
 import transforms3d.euler as t3d_euler
 
 NAN, INF = math.nan, math.inf
 UINT32_MAX = 2 ** 32 - 1
 DEFAULT_MAX_COUNT = 100_000  # the node's default max_sample_count
+DEFAULT_MAX_COMPACT = 1_000_000  # the node's default max_compact_count
+# The compact alternative of each list field: service -> (list field, QuaternionArray field).
+COMPACT_FIELDS = {
+    'compose_orientations': ('orientations', 'orientations_array'),
+    'average_orientations': ('orientations', 'orientations_array'),
+    'nearest_orientation': ('candidates', 'candidates_array'),
+}
 SCIPY_AXES = ('xyz', 'zyx', 'zxz', 'yxy', 'XYZ', 'ZYX', 'ZXZ', 'YXY')
 QUATERNION_SERVICES = ('quaternion_to_matrix', 'quaternion_to_axis_angle', 'quaternion_to_euler')
 MATRIX_SERVICES = ('matrix_to_quaternion', 'matrix_to_axis_angle')
@@ -136,6 +145,25 @@ def poses_quats(poses):
     """Return the orientations of a PoseArray as an (n, 4) array."""
     return np.array([(p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w)
                      for p in poses.poses], dtype=float).reshape(-1, 4)
+
+
+def packed(quats):
+    """Return rows (n, 4) as a QuaternionArray (built without quat_tools)."""
+    return QuaternionArray(xyzw=array.array('d', np.asarray(quats, dtype=float).ravel()))
+
+
+def unpacked(msg):
+    """Return the xyzw of a QuaternionArray as (n, 4); a length not a multiple of 4 fails."""
+    _require(len(msg.xyzw) % 4 == 0, f'xyzw of length {len(msg.xyzw)}')
+    return np.array(msg.xyzw, dtype=float).reshape(-1, 4)
+
+
+def _orientation_list(rng, service, quats):
+    """Return the request fields of a list of orientations: list or compact, at random."""
+    list_field, array_field = COMPACT_FIELDS[service]
+    if rng.integers(2):
+        return {array_field: packed(quats)}
+    return {list_field: [to_msg(q) for q in quats]}
 
 
 # ------------------------------------------------------------------ good requests
@@ -263,7 +291,8 @@ def _good_compose(rng):
         _ok(r)
         _canonical_unit(from_msg(r.orientation))
         _same_rotation(from_msg(r.orientation), expected)
-    return dict(orientations=[to_msg(q * _scale(rng)) for q in quats]), check
+    return _orientation_list(rng, 'compose_orientations',
+                             [q * _scale(rng) for q in quats]), check
 
 
 def _good_distance(rng):
@@ -276,9 +305,15 @@ def _good_distance(rng):
     return dict(a=to_msg(a * _scale(rng)), b=to_msg(b)), check
 
 
-def _check_samples(r, count, center=None, max_angle=0.0):
+def _check_samples(r, count, center=None, max_angle=0.0, compact=False):
     _ok(r)
-    quats = poses_quats(r.poses)
+    if compact:
+        _require(not r.poses.poses, 'a compact answer with poses')
+        quats = unpacked(r.quaternions)
+        _require(r.quaternions.header.frame_id == 'map', 'compact answer not in frame map')
+    else:
+        _require(not r.quaternions.xyzw, 'a PoseArray answer with compact quaternions')
+        quats = poses_quats(r.poses)
     _require(quats.shape == (count, 4), f'{len(quats)} samples, asked for {count}')
     _require(np.isfinite(quats).all(), 'non-finite sample')
     _require(np.abs(np.linalg.norm(quats, axis=1) - 1).max() < 1e-12, 'sample not unit')
@@ -291,15 +326,19 @@ def _check_samples(r, count, center=None, max_angle=0.0):
     return quats
 
 
-def seeded_sample_case(seed):
-    """Return the seeded SampleOrientations case of SEEDED_SAMPLES[seed]."""
+def seeded_sample_case(seed, compact=False):
+    """
+    Return the seeded SampleOrientations case of SEEDED_SAMPLES[seed].
+
+    The digest of the orientations is the same for the compact and the PoseArray answer.
+    """
     fields = SEEDED_SAMPLES[seed]
 
     def check(r):
         quats = _check_samples(r, fields['count'], from_msg(fields['center']),
-                               fields['max_angle'])
-        return seed, hashlib.sha256(quats.tobytes()).hexdigest()[:16]
-    return Case('sample_orientations', dict(fields), 'good', check)
+                               fields['max_angle'], compact)
+        return seed, hashlib.sha256(np.ascontiguousarray(quats).tobytes()).hexdigest()[:16]
+    return Case('sample_orientations', dict(fields, compact=compact), 'good', check)
 
 
 def _good_sample(rng):
@@ -314,9 +353,11 @@ def _good_sample(rng):
         fields = dict(count=count, center=to_msg(center), max_angle=max_angle)
     else:
         fields = dict(count=count, method='random' if choice == 2 else '')
+    compact = bool(rng.integers(2))
+    fields['compact'] = compact
 
     def check(r):
-        _check_samples(r, count, center, max_angle)
+        _check_samples(r, count, center, max_angle, compact)
     return fields, check
 
 
@@ -331,10 +372,17 @@ def _good_interpolate(rng):
         steps = max(1, math.ceil(distance / max_step))
         fields = dict(a=to_msg(a), b=to_msg(b), max_step_angle=max_step)
     expected = Slerp([0.0, 1.0], Rotation.from_quat([a, b]))(np.linspace(0.0, 1.0, steps + 1))
+    compact = bool(rng.integers(2))
+    fields['compact'] = compact
 
     def check(r):
         _ok(r)
-        path = np.array([from_msg(q) for q in r.orientations]).reshape(-1, 4)
+        if compact:
+            _require(not r.orientations, 'a compact answer with a list')
+            path = unpacked(r.orientations_array)
+        else:
+            _require(not r.orientations_array.xyzw, 'a list answer with compact orientations')
+            path = np.array([from_msg(q) for q in r.orientations]).reshape(-1, 4)
         _require(len(path) == steps + 1, f'{len(path)} orientations, expected {steps + 1}')
         for ours, theirs in zip(path, expected.as_quat()):
             _canonical_unit(ours)
@@ -354,7 +402,7 @@ def _good_average(rng):
         _ok(r)
         _canonical_unit(from_msg(r.orientation))
         _same_rotation(from_msg(r.orientation), expected, atol=1e-8)
-    fields = dict(orientations=[to_msg(q) for q in quats])
+    fields = _orientation_list(rng, 'average_orientations', quats)
     if weights is not None:
         fields['weights'] = weights.tolist()
     return fields, check
@@ -370,7 +418,8 @@ def _good_nearest(rng):
         _require(r.index == int(np.argmin(angles)), f'index {r.index} != {np.argmin(angles)}')
         _require(abs(r.angle - angles.min()) < 1e-9, f'angle {r.angle} != {angles.min()}')
         _close(r.angles, angles, 1e-9, 'angles')
-    return dict(query=to_msg(query), candidates=[to_msg(q) for q in candidates]), check
+    return dict(query=to_msg(query), **_orientation_list(rng, 'nearest_orientation',
+                                                         candidates)), check
 
 
 GOOD = {
@@ -479,6 +528,15 @@ def oversized_quaternions(count=DEFAULT_MAX_COUNT + 1):
     return _BIG[count]
 
 
+def oversized_compact(values):
+    """Return a cached QuaternionArray of `values` float64 (identity rows; shared, read-only)."""
+    if ('compact', values) not in _BIG:
+        row = array.array('d', [0.0, 0.0, 0.0, 1.0])
+        data = row * (values // 4) + array.array('d', [0.5]) * (values % 4)
+        _BIG[('compact', values)] = QuaternionArray(xyzw=data)
+    return _BIG[('compact', values)]
+
+
 def _poison(rng, nonfinite):
     if nonfinite == 'nan':
         return NAN
@@ -532,6 +590,8 @@ def bad_case(rng, kind, service=None):
     q = to_msg(unit_quaternion(rng))
     services = BAD_SERVICES[kind]
     service = service or services[rng.integers(len(services))]
+    if kind in ('bad_compact_length', 'both_lists', 'oversized_compact'):
+        return _bad_compact_case(rng, kind, service, q)
     if kind in ('nan', 'inf', 'zero_norm') and service in QUATERNION_SERVICES:
         msg, words = _bad_quaternion_msg(rng, kind)
         return Case(service, dict(quaternion=msg), kind, words=['quaternion'] + words)
@@ -582,9 +642,35 @@ def bad_case(rng, kind, service=None):
     raise AssertionError(f'no {kind} case for {service}')
 
 
+def _bad_compact_case(rng, kind, service, q):
+    """Return a bad use of the compact field of a list service (length, both, too many)."""
+    list_field, array_field = COMPACT_FIELDS[service]
+    fields = dict(query=q) if service == 'nearest_orientation' else {}
+    rows = np.array([unit_quaternion(rng) for _ in range(int(rng.integers(1, 6)))])
+    if kind == 'both_lists':
+        fields.update({list_field: [to_msg(r) for r in rows], array_field: packed(rows)})
+        return Case(service, fields, kind, words=[list_field, array_field, 'not both'])
+    if kind == 'oversized_compact':
+        fields[array_field] = oversized_compact(4 * (DEFAULT_MAX_COMPACT + 1))
+        return Case(service, fields, kind, words=[array_field, str(DEFAULT_MAX_COMPACT + 1),
+                                                  'max_compact_count'])
+    extra = int(rng.integers(1, 4))
+    values = array.array('d', rows.ravel()) + array.array('d', rng.normal(size=extra))
+    fields[array_field] = QuaternionArray(xyzw=values)
+    return Case(service, fields, kind, words=[array_field, str(len(values)), 'multiple of 4'])
+
+
 def _bad_list_case(rng, kind, service, name, fields):
     n = int(rng.integers(1, 6))
     quats = [to_msg(unit_quaternion(rng)) for _ in range(n)]
+    if kind in ('nan', 'inf', 'zero_norm') and rng.integers(2):  # the compact form
+        rows = np.array([from_msg(m) for m in quats])
+        bad, words = _bad_quaternion_msg(rng, kind)
+        index = int(rng.integers(n))
+        rows[index] = from_msg(bad)
+        array_field = COMPACT_FIELDS[service][1]
+        return Case(service, {**fields, array_field: packed(rows)}, kind,
+                    words=[array_field, 'index', str(index)] + words)
     if kind == 'empty_list':
         return Case(service, {**fields, name: []}, kind, words=[name, 'empty'])
     if kind == 'oversized_list':
@@ -614,8 +700,12 @@ def _bad_sample_case(rng, kind):
     service = 'sample_orientations'
     count = int(rng.integers(1, 50))
     if kind == 'bad_count':
-        count = int(rng.choice([0, DEFAULT_MAX_COUNT + 1, 2 * DEFAULT_MAX_COUNT, UINT32_MAX]))
         method = str(rng.choice(['', 'random', 'super_fibonacci']))
+        if rng.integers(3) == 0:
+            count = int(rng.choice([0, DEFAULT_MAX_COMPACT + 1, UINT32_MAX]))
+            return Case(service, dict(count=count, method=method, compact=True), kind,
+                        words=['count', str(count), 'max_compact_count'])
+        count = int(rng.choice([0, DEFAULT_MAX_COUNT + 1, 2 * DEFAULT_MAX_COUNT, UINT32_MAX]))
         return Case(service, dict(count=count, method=method), kind, words=['count', str(count)])
     if kind == 'bad_method':
         method = str(rng.choice(['sobol', 'RANDOM', 'random ', 'fibonacci', 'x' * 3000, 'é']))
@@ -678,8 +768,13 @@ BAD_SERVICES = {
     'bad_max_angle': ('sample_orientations',),
     'bad_steps': ('interpolate_orientations',),
     'bad_weights': ('average_orientations',),
+    'bad_compact_length': tuple(COMPACT_FIELDS),
+    'both_lists': tuple(COMPACT_FIELDS),
+    'oversized_compact': tuple(COMPACT_FIELDS),
 }
 BAD_KINDS = tuple(BAD_SERVICES)
+# Kinds whose requests are tens of MB: in the corner cases only, never drawn at random.
+HUGE_KINDS = ('oversized_list', 'oversized_compact')
 
 
 def corner_cases():
@@ -788,6 +883,32 @@ def corner_cases():
         add(service, {**extra, name: []}, 'empty_list', name, 'empty')
         add(service, {**extra, name: oversized_quaternions()}, 'oversized_list', name,
             str(DEFAULT_MAX_COUNT + 1), 'max_sample_count')
+    rows = np.tile(q, (3, 1))
+    for service, (list_field, array_field) in COMPACT_FIELDS.items():
+        extra = dict(query=good) if service == 'nearest_orientation' else {}
+        for index in range(3):
+            for kind, value in poisons + (('zero_norm', 0.0),):
+                bad_rows = rows.copy()
+                bad_rows[index] = [value, value, value, value] if kind == 'zero_norm' else \
+                    [0.1, value, 0.2, 0.9]
+                add(service, {**extra, array_field: packed(bad_rows)}, kind, array_field,
+                    'zero' if kind == 'zero_norm' else 'finite', 'index', str(index))
+        for length in (1, 2, 3, 5, 13, 10 ** 7 + 1):
+            values = oversized_compact(length) if length > 100 else QuaternionArray(
+                xyzw=array.array('d', [0.5] * length))
+            add(service, {**extra, array_field: values}, 'bad_compact_length', array_field,
+                str(length), 'multiple of 4')
+        add(service, {**extra, array_field: oversized_compact(4 * (DEFAULT_MAX_COMPACT + 1))},
+            'oversized_compact', array_field, str(DEFAULT_MAX_COMPACT + 1), 'max_compact_count')
+        add(service, {**extra, list_field: [good], array_field: packed([q])}, 'both_lists',
+            list_field, array_field, 'not both')
+        add(service, {**extra, array_field: QuaternionArray()}, 'empty_list', list_field,
+            'empty')
+    for count in (0, DEFAULT_MAX_COMPACT + 1, UINT32_MAX):
+        add('sample_orientations', dict(count=count, compact=True), 'bad_count', 'count',
+            str(count), 'max_compact_count')
+    add('interpolate_orientations', dict(a=good, b=good, steps=DEFAULT_MAX_COMPACT,
+                                         compact=True), 'bad_steps', 'steps', 'max_compact_count')
     for weights in ([NAN, 1.0], [1.0, INF], [-INF, 1.0], [-1.0, 1.0], [-1e-300, 1.0],
                     [0.0, 0.0], [0.0, -0.0], [1.0], [1.0, 1.0, 1.0]):
         add('average_orientations', dict(orientations=[good, good], weights=weights),
@@ -874,10 +995,11 @@ def run_load(caller, rng, calls, duration, bad_fraction, seeded_fraction=0.1, ti
             break
         draw = rng.random()
         if draw < seeded_fraction:
-            case = seeded_sample_case(int(rng.integers(len(SEEDED_SAMPLES))))
+            case = seeded_sample_case(int(rng.integers(len(SEEDED_SAMPLES))),
+                                      compact=bool(rng.integers(2)))
         elif draw < seeded_fraction + bad_fraction:
             kind = BAD_KINDS[rng.integers(len(BAD_KINDS))]
-            if kind == 'oversized_list':
+            if kind in HUGE_KINDS:
                 kind = 'empty_list'  # keep the traffic small per call
             case = bad_case(rng, kind)
             bad += 1

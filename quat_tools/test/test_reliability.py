@@ -270,12 +270,13 @@ def fuzz_plan(rng, n_bad):
     """
     Return n_bad bad cases: the corner cases, then random ones over every service and class.
 
-    Random oversized lists are left out (100 001 elements cost ~0.3 s each); the corner cases
-    hold one per list service.
+    Random oversized lists are left out (100 001 elements or 4 000 004 compact values cost
+    ~0.3 s each); the corner cases hold one of each per list service, and a 10**7 + 1 value
+    compact field each.
     """
     plan = rw.corner_cases()
     pairs = [(kind, service) for kind, services in rw.BAD_SERVICES.items()
-             for service in services if kind != 'oversized_list']
+             for service in services if kind not in rw.HUGE_KINDS]
     for i in range(n_bad - len(plan)):
         plan.append(rw.bad_case(rng, *pairs[i % len(pairs)]))
     return plan
