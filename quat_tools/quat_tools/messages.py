@@ -173,9 +173,9 @@ def float64_field(values):
     """
     Return a flat float64 array as the ``array.array('d')`` a ``float64[]`` field stores.
 
-    One memory copy (``array.array('d', [0.0]) * n`` then a numpy copy into its buffer): the
-    fastest of the ways measured in bench/bench_sets.py; assigning the ndarray to the field
-    converts element by element instead (about 30x slower for 4e6 values).
+    ``array.array('d', [0.0]) * n`` then a numpy copy into its buffer: the fastest of the ways
+    measured in bench/bench_sets.py (bench/RESULTS.md, part 5); assigning the ndarray to the
+    field converts it element by element instead (about 10-30x slower for 4e6 values).
     """
     flat = np.ascontiguousarray(values, dtype=float).reshape(-1)
     field = array.array('d', [0.0]) * flat.size
@@ -184,13 +184,22 @@ def float64_field(values):
     return field
 
 
+# The generated setter of a float64[] field copies an array.array once more (array.array('d',
+# value)) unless ROS_PYTHON_CHECK_FIELDS is set; while the slots are the known ones, the ready
+# array.array is stored directly (what the setter stores, without the copy).
+_FAST_XYZW = _slots_are(QuaternionArray, '_header', '_xyzw')
+
+
 def quats_to_array_msg(quats, frame_id='', stamp=None):
     """Return orientations of shape (n, 4) as a ``QuaternionArray`` (row-major ``xyzw``)."""
     msg = QuaternionArray()
     msg.header.frame_id = frame_id
     if stamp is not None:
         msg.header.stamp = stamp
-    msg.xyzw = float64_field(quats)
+    if _FAST_XYZW:
+        msg._xyzw = float64_field(quats)
+    else:
+        msg.xyzw = float64_field(quats)
     return msg
 
 
