@@ -71,11 +71,12 @@ def test_cli_line(node_process, arguments):
 
 
 def test_topic_echo_line(node_process):
-    from quat_tools.services import SAMPLES_TOPIC
-    assert TOPIC_ECHOS, 'README has no ros2 topic echo line'
+    from quat_tools.services import QUATERNIONS_TOPIC, SAMPLES_TOPIC
+    types = {f'/quat_tools/{SAMPLES_TOPIC}': 'PoseArray',
+             f'/quat_tools/{QUATERNIONS_TOPIC}': 'QuaternionArray'}
+    assert {topic for topic, _ in TOPIC_ECHOS} == set(types), TOPIC_ECHOS
     for topic, type_name in TOPIC_ECHOS:
-        assert topic == f'/quat_tools/{SAMPLES_TOPIC}'
-        assert import_type(type_name).__name__ == 'PoseArray'
+        assert import_type(type_name).__name__ == types[topic]
 
 
 @pytest.mark.parametrize('code', PYTHON_BLOCKS,
