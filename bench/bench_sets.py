@@ -44,7 +44,7 @@ from quat_tools_interfaces.msg import QuaternionArray
 
 COMPACT_COUNTS = (1_000, 10_000, 100_000, 1_000_000, 10_000_000)
 POSE_COUNTS = (1_000, 10_000, 100_000)
-FLOOR_COUNTS = (100_000, 1_000_000)
+FLOOR_COUNTS = (100_000, 1_000_000, 10_000_000)
 NODE_NAME = 'bench_sets'
 MB = 2.0 ** 20
 
@@ -152,6 +152,51 @@ def publish_costs(counts=(100_000, 1_000_000), repeats=5):
     return out
 
 
+def handler_costs(n=1_000_000, repeats=3):
+    """Node side, in process: the large compact handlers and the so3 calls inside them."""
+    import rclpy
+    from quat_tools.node import QuatToolsNode
+    from quat_tools.services import SERVICE_TYPES
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    candidates = so3.sample_uniform(n, 5)
+    query = np.array([0.1, 0.2, 0.3, 0.9]) / np.linalg.norm([0.1, 0.2, 0.3, 0.9])
+    try:
+        node = QuatToolsNode(context=context, cli_args=[
+            '--ros-args', '-r', '__node:=bench_sets_inproc'])
+        callbacks = {s.srv_name.rsplit('/', 1)[-1]: s.callback for s in node.services}
+        x, y, z, w = query.tolist()
+        nearest_request = SERVICE_TYPES['nearest_orientation'].Request(
+            query=Quaternion(x=x, y=y, z=z, w=w),
+            candidates_array=messages.quats_to_array_msg(candidates))
+        sample_request = SERVICE_TYPES['sample_orientations'].Request(
+            count=n, seed=1, compact=True)
+        steps = {
+            'nearest_orientation handler (10^6 compact)': lambda: callbacks[
+                'nearest_orientation'](nearest_request,
+                                       SERVICE_TYPES['nearest_orientation'].Response()),
+            'so3.nearest(query, candidates)': lambda: so3.nearest(query, candidates),
+            'so3.normalize(candidates) (the node\'s validation)': lambda: so3.normalize(
+                candidates, return_norm=True),
+            'sample_orientations handler (10^6 compact)': lambda: callbacks[
+                'sample_orientations'](sample_request,
+                                       SERVICE_TYPES['sample_orientations'].Response()),
+            'so3.sample_uniform(10**6)': lambda: so3.sample_uniform(n, 1),
+        }
+        out = {}
+        for name, fn in steps.items():
+            samples = []
+            for _ in range(repeats):
+                start = time.perf_counter()
+                fn()
+                samples.append(time.perf_counter() - start)
+            out[name] = statistics.median(samples)
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+    return out
+
+
 # ---------------------------------------------------------------- over DDS
 
 def _compact_call(client, key, count, **fields):
@@ -174,8 +219,8 @@ def round_trips(client, node_pid, repeats, log):
         _compact_call(client, key, min(count, 1000), seed=1)
         rss_before, _ = common.rss_bytes(node_pid)
         common.reset_peak_rss(node_pid)
-        ours, floor = [], []
-        runs = repeats if count < 10_000_000 else 2
+        ours, floor = [], []  # round i of both is a pair: its ratio cancels slow phases
+        runs = {1_000_000: 2 * repeats - 1, 10_000_000: 2}.get(count, repeats)
         for round_ in range(runs):
             pair = [('ours', key)]
             if count in FLOOR_COUNTS:
@@ -328,6 +373,8 @@ def run(quick=False, log=print):
     log('  fill ways: done')
     results['publish'] = publish_costs(repeats=3 if quick else 5)
     log('  PoseArray publication cost: done')
+    results['handlers'] = handler_costs(repeats=3)
+    log('  in-process handler costs: done')
     import bench_ros
     floors = [common.floor_node('--name', f'bench_floor_{n}', '--compact', str(n))
               for n in FLOOR_COUNTS]
@@ -373,8 +420,9 @@ def section(data):
               'numpy array in the client (`messages.quats_from_array_msg`, no copy), '
               'interleaved with a floor node that answers a ready-made QuaternionArray of the '
               'same size (`floor_node.py --compact N`: rclpy conversion + serialization, DDS, '
-              'client deserialization, nothing else). Node peak RSS = VmHWM, reset before each '
-              'count.', '',
+              'client deserialization, nothing else). "ours / floor" is the median of the ratios '
+              'of adjacent pairs (in brackets: best / best). Node peak RSS = VmHWM, reset before '
+              'each count.', '',
               '| count | compact median | best | floor median | ours / floor | PoseArray median '
               '| node peak RSS | target |', '|---|---|---|---|---|---|---|---|']
     targets = {100_000: 0.05, 1_000_000: 0.25}
@@ -382,6 +430,7 @@ def section(data):
         median = statistics.median(times)
         floor = trips['floor'].get(count)
         floor_median = statistics.median(floor) if floor else None
+        paired = statistics.median(a / b for a, b in zip(times, floor)) if floor else None
         poses = trips['poses'].get(count)
         peak = trips['rss'][count][1]
         target = ''
@@ -392,19 +441,26 @@ def section(data):
                 misses.append(f'compact SampleOrientations {count:,}: median {median:.3f} s > '
                               f'{targets[count]:g} s')
         if count == 1_000_000:
-            ok_ratio = median / floor_median <= 1.3
+            ok_ratio = paired <= 1.3
             ok_rss = peak <= 300 * MB
             target += (f'; <= 1.3x floor: {"yes" if ok_ratio else "**no**"}; '
                        f'RSS <= 300 MB: {"yes" if ok_rss else "**no**"}')
             if not ok_ratio:
-                misses.append(f'compact SampleOrientations 10^6: {median / floor_median:.2f}x '
-                              'the floor (target 1.3x)')
+                misses.append(
+                    f'compact SampleOrientations 10^6: {paired:.2f}x the floor '
+                    f'(target 1.3x): ours - floor = {fmt_time(median - floor_median)}, and '
+                    f'so3.sample_uniform(10**6) alone takes '
+                    f'{fmt_time(data["publish"][1_000_000]["sample_uniform"])} in process (4e6 '
+                    'normal draws and their normalization; the floor samples nothing); the '
+                    'same orientations as the PoseArray path need this sampler')
             if not ok_rss:
                 misses.append(f'node peak RSS serving 10^6 compact: {peak / MB:.0f} MB')
         if count == 10_000_000:
             target = '(reported)'
-        floor_cells = (f'{fmt_time(floor_median)} | {median / floor_median:.2f}' if floor
-                       else '- | -')
+        floor_cells = '- | -'
+        if floor:
+            floor_cells = (f'{fmt_time(floor_median)} | {paired:.2f} '
+                           f'(best {min(times) / min(floor):.2f})')
         poses_cell = fmt_time(statistics.median(poses)) if poses else '-'
         lines.append(f'| {count:,} | {fmt_time(median)} | {fmt_time(min(times))} | '
                      f'{floor_cells} | {poses_cell} | {peak / MB:.0f} MB | {target} |')
@@ -421,12 +477,28 @@ def section(data):
                   'neither.']
     nearest = data['nearest']
     median = statistics.median(nearest)
+    handlers = data.get('handlers', {})
     lines += ['', f'`nearest_orientation` over 10^6 compact candidates (32 MB request, 8 MB of '
               f'angles back; answer checked against scipy): median {fmt_time(median)}, best '
               f'{fmt_time(min(nearest))} over {len(nearest)} runs (target <= 0.3 s: '
               f'{"yes" if median <= 0.3 else "**no**"}).']
+    if handlers:
+        lines += ['', 'The large handlers in process (no DDS; median of 3, same run), and the '
+                  'so3 calls inside them:', '', '| step | time |', '|---|---|']
+        lines += [f'| {name} | {fmt_time(value)} |' for name, value in handlers.items()]
     if median > 0.3:
-        misses.append(f'nearest_orientation over 10^6 compact candidates: {median:.3f} s')
+        cause = ''
+        if handlers:
+            cause = (f': the handler alone takes '
+                     f'{fmt_time(handlers["nearest_orientation handler (10^6 compact)"])} in '
+                     f'process, of it so3.nearest '
+                     f'{fmt_time(handlers["so3.nearest(query, candidates)"])} (it validates and '
+                     'normalizes the candidates itself, in nearest and again in distance) and '
+                     "the node's own validation (so3.normalize) "
+                     f'{fmt_time(handlers[next(k for k in handlers if "normalize" in k)])}; '
+                     'the rest is moving 32 MB in and 8 MB out')
+        misses.append(f'nearest_orientation over 10^6 compact candidates: {median:.3f} s'
+                      + cause)
     small = data['small_during_large']
     idle, busy = small['idle']['latencies'], small['busy']['latencies']
     lines += ['', 'Small requests (`quaternion_to_matrix` from a second client process, every '
@@ -441,7 +513,9 @@ def section(data):
               'The node serves requests one at a time (single-threaded executor, the '
               'per-request path of the small services stays as fast as it is): a small request '
               'that arrives during a large one waits for it, so p99 is about one large '
-              'handler (sampling and filling 10^6 orientations).']
+              'handler (sampling and filling 10^6 orientations). Maxima near 3 s, here and '
+              'below, are DDS recovering a lost packet at its next heartbeat (Fast DDS: 3 s), '
+              'with every answer still right.']
     periodic = data['periodic']
     calls = periodic['small']['latencies']
     p99 = percentile(calls, 99) if calls else float('inf')

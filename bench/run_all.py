@@ -401,12 +401,14 @@ def _splice_sets(path, lines, misses, info, elapsed):
     """Replace (or add) part 5 and its misses in an existing RESULTS.md."""
     text = path.read_text()
     block = '\n'.join(lines)
-    stamp = (f"{SETS_BEGIN}\n_Part 5 re-run alone on {info['date']} in {elapsed / 60:.1f} min "
-             f"(load average at start {info['load']})._\n")
-    block = block.replace(SETS_BEGIN + '\n', stamp, 1)
+    heading = lines[1]
+    stamp = (f"{heading}\n\n_Part 5 re-run alone on {info['date']} in {elapsed / 60:.1f} min "
+             f"(load average at start {info['load']})._")
+    block = block.replace(heading, stamp, 1)
     if SETS_BEGIN in text:
         head, rest = text.split(SETS_BEGIN, 1)
-        text = head + block + rest.split(SETS_END, 1)[1]
+        text = head + block + '\n' + rest.split(SETS_END, 1)[1].lstrip('\n')
+        text = text.replace(SETS_END + '\n## ', SETS_END + '\n\n## ')
     else:
         head, tail = text.split('## Misses and causes', 1)
         text = head + block + '\n\n## Misses and causes' + tail
