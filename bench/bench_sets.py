@@ -497,6 +497,12 @@ def section(data):
                      "the node's own validation (so3.normalize) "
                      f'{fmt_time(handlers[next(k for k in handlers if "normalize" in k)])}; '
                      'the rest is moving 32 MB in and 8 MB out')
+            normalize = handlers[next(k for k in handlers if 'normalize' in k)]
+            if normalize > handlers['so3.nearest(query, candidates)']:
+                cause += ('. so3.normalize is slower here than so3.nearest, which normalizes '
+                          'twice: since main 534a2a0 `so3.quaternions._short_float_rows` calls '
+                          '`tolist()` on the whole (n, 4) array before it checks n <= 16 '
+                          '(about 0.6 s per 10^6 rows)')
         misses.append(f'nearest_orientation over 10^6 compact candidates: {median:.3f} s'
                       + cause)
     small = data['small_during_large']
