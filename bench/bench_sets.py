@@ -145,7 +145,8 @@ def publish_costs(counts=(100_000, 1_000_000), repeats=5):
                     row['objects build'].append(built - start)
                     row['objects publish'].append(time.perf_counter() - built)
                 del data
-            out[n] = {key: statistics.median(values) for key, values in row.items()}
+            # in process: best of k, as bench_poses and the library part do
+            out[n] = {key: min(values) for key, values in row.items()}
         node.destroy_node()
     finally:
         rclpy.try_shutdown(context=context)
@@ -190,7 +191,7 @@ def handler_costs(n=1_000_000, repeats=3):
                 start = time.perf_counter()
                 fn()
                 samples.append(time.perf_counter() - start)
-            out[name] = statistics.median(samples)
+            out[name] = min(samples)
         node.destroy_node()
     finally:
         rclpy.try_shutdown(context=context)
@@ -483,7 +484,7 @@ def section(data):
               f'{fmt_time(min(nearest))} over {len(nearest)} runs (target <= 0.3 s: '
               f'{"yes" if median <= 0.3 else "**no**"}).']
     if handlers:
-        lines += ['', 'The large handlers in process (no DDS; median of 3, same run), and the '
+        lines += ['', 'The large handlers in process (no DDS; best of 3, same run), and the '
                   'so3 calls inside them:', '', '| step | time |', '|---|---|']
         lines += [f'| {name} | {fmt_time(value)} |' for name, value in handlers.items()]
     if median > 0.3:
@@ -538,8 +539,8 @@ def section(data):
         misses.append(f'periodic 100 000 / 0.1 s: conversion p99 {p99 * 1e3:.1f} ms > 20 ms')
     lines += ['', 'Node side, in process: an (n, 4) array to a published PoseArray, numpy-built '
               'CDR bytes (`messages.pose_array_cdr`, what the node does now) vs n `Pose` '
-              'objects (`quats_to_pose_array` + `publish(msg)`, before); median of the runs, '
-              'no subscriber:', '',
+              'objects (`quats_to_pose_array` + `publish(msg)`, before); best of the runs '
+              '(objects at 10^6: one run), no subscriber:', '',
               '| n | bytes: build | publish | total | objects: build | publish | total | '
               'compact bytes: build + publish |', '|---|---|---|---|---|---|---|---|']
     for n, row in publish.items():
