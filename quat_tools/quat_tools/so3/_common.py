@@ -206,7 +206,7 @@ def _array_select_rows(condition, row, vectors):
 
 _FLOAT_OPS = types.SimpleNamespace(
     atan2=math.atan2, hypot=math.hypot, sqrt=math.sqrt, sin=math.sin, cos=math.cos,
-    copysign=math.copysign, tan=math.tan,
+    copysign=math.copysign, tan=math.tan, cbrt=math.cbrt,
     abs=abs, max_of=max, minimum=min, maximum=max, where=_float_where, any=bool, all=bool,
     sum_squares=_float_sum_squares, scale=_float_scale, add=_float_add, subtract=_float_subtract,
     columns=_float_columns, component=operator.getitem,
@@ -215,7 +215,7 @@ _FLOAT_OPS = types.SimpleNamespace(
 
 _ARRAY_OPS = types.SimpleNamespace(
     atan2=np.arctan2, hypot=np.hypot, sqrt=np.sqrt, sin=np.sin, cos=np.cos,
-    copysign=np.copysign, tan=np.tan,
+    copysign=np.copysign, tan=np.tan, cbrt=np.cbrt,
     abs=np.abs, max_of=_array_max_of, minimum=np.minimum, maximum=np.maximum, where=np.where,
     any=_array_any, all=_array_all,
     sum_squares=_array_sum_squares, scale=_array_scale, add=np.add, subtract=np.subtract,
@@ -360,3 +360,8 @@ def _stack_last(parts, lead_shape):
     for i, part in enumerate(parts):
         out[..., i] = part
     return out
+
+
+def _broadcast_view(a, shape):
+    """Return `a` itself if it has `shape`, else a read-only broadcast view of that shape."""
+    return a if a.shape == shape else np.broadcast_to(a, shape)

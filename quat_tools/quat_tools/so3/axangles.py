@@ -28,8 +28,9 @@ import numpy as np
 
 from ._common import (
     _ARRAY_OPS, _FLOAT_OPS, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _array_sum_squares, _as_array,
-    _blockwise, _canonical_floats, _canonical_unit_floats, _canonicalize_unit, _check_finite,
-    _float_scale, _float_split_norm, _single_floats, _split_norm, _unit_quat, _where_text)
+    _blockwise, _broadcast_view, _canonical_floats, _canonical_unit_floats, _canonicalize_unit,
+    _check_finite, _float_scale, _float_split_norm, _single_floats, _split_norm, _unit_quat,
+    _where_text)
 from .matrices import matrix_to_quat, quat_to_matrix
 
 
@@ -158,11 +159,6 @@ def axis_angle_to_quat(axis, angle):
     return _blockwise(_axis_angle_block, axis, (4,), angle)
 
 
-def _broadcast_view(a, shape):
-    """Return `a` itself if it has `shape`, else a read-only broadcast view of that shape."""
-    return a if a.shape == shape else np.broadcast_to(a, shape)
-
-
 def _axis_angle_block_safe(axis, angle, norm2):
     """Quaternions (n, 4) of axes (n, 3) of squared norms in the safe range, finite angles."""
     return _quat_from_unit_axis(axis, angle, np.sqrt(norm2))
@@ -272,7 +268,18 @@ def rotvec_to_quat(rotvec):
     .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions.
 
     """
+    single = _single_floats(rotvec, 3, allow_zero=True)
+    if single is not None:
+        unit, angle = _float_split_norm(single)
+        if math.isfinite(angle):
+            factor, w = _axis_factor_and_w(_FLOAT_OPS, angle)
+            return np.array(_canonical_floats(_float_scale(unit, factor) + [w]))
     v = _as_array(rotvec, 'rotvec', (3,))
+    norm2 = _array_sum_squares(v)
+    if _safe_or_zero(v, norm2):
+        # Common case (this also validates): the angle is the plain norm, and the rotation
+        # vector itself is the axis of that length.
+        return _blockwise(_rotvec_block, v, (4,), norm2)
     _check_finite(v, 'rotvec')
     axis, angle = _split_norm(v)
     if not np.isfinite(angle).all():
@@ -280,3 +287,18 @@ def rotvec_to_quat(rotvec):
             f'Expected `rotvec` to have a finite norm, got an overflowing norm'
             f'{_where_text(~np.isfinite(angle))}.')
     return _quat_from_unit_axis(axis, angle)
+
+
+def _safe_or_zero(v, norm2):
+    """Return True if each squared norm `norm2` of vectors `v` is safe or the vector zero."""
+    if not norm2.max(initial=0.0) <= _SAFE_NORM2_MAX:  # also NaN
+        return False
+    small = norm2 < _SAFE_NORM2_MIN
+    return not small.any() or not (v[small] != 0.0).any()
+
+
+def _rotvec_block(v, norm2):
+    """Quaternions (n, 4) of rotation vectors (n, 3) of squared norms safe or zero."""
+    angle = np.sqrt(norm2)
+    # Zero vectors: any non-zero stand-in length gives the factor 0, the identity.
+    return _quat_from_unit_axis(v, angle, np.maximum(angle, _SAFE_NORM2_MIN))

@@ -25,9 +25,11 @@ import math
 
 import numpy as np
 
-from ._common import _as_angle_array, _as_array, _check_finite, _unit_quat
+from ._common import (
+    _BLOCK_ROWS, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _as_angle_array, _as_array, _check_finite,
+    _single_floats, _unit_quat)
 from .quaternions import conjugate, multiply
-from .axangles import quat_to_rotvec, rotvec_to_quat
+from .axangles import axis_angle_to_quat, quat_to_axis_angle
 from .metrics import distance
 
 
@@ -57,12 +59,21 @@ def slerp(q0, q1, t):
        (geodesics on the unit quaternion sphere).
 
     """
-    q0 = _unit_quat(q0, 'q0')
-    q1 = _unit_quat(q1, 'q1')
+    if _single_floats(q0, 4) is None or _single_floats(q1, 4) is None:
+        q0 = _unit_quat(q0, 'q0')
+        q1 = _unit_quat(q1, 'q1')
     t = _as_angle_array(t, 't')
-    relative = quat_to_rotvec(multiply(conjugate(q0), q1))
-    steps = t.reshape(t.shape + (1,) * relative.ndim) * relative
-    return multiply(q0, rotvec_to_quat(steps))
+    axis, angle = quat_to_axis_angle(multiply(conjugate(q0), q1))
+    if angle.ndim == 0 and t.size <= _FLOAT_SLERP_MAX:
+        # Single end rotations and a few steps: the same functions on floats are cheapest.
+        rows = [multiply(q0, axis_angle_to_quat(axis, step * float(angle)))
+                for step in t.ravel().tolist()]
+        return np.array(rows).reshape(t.shape + (4,))
+    return multiply(q0, axis_angle_to_quat(axis, t.reshape(t.shape + (1,) * angle.ndim) * angle))
+
+
+# Up to this many steps between two single rotations, slerp() runs in plain floats.
+_FLOAT_SLERP_MAX = 8
 
 
 # interpolate() refuses a max_step that would need more points than this (memory bound).
@@ -152,9 +163,8 @@ def average(qs, weights=None):
     q = _as_array(qs, 'qs', (4,))
     if q.ndim < 2 or len(q) == 0:
         raise ValueError(f'Expected `qs` to have shape (n, ..., 4) with n >= 1, got {q.shape}.')
-    q = _unit_quat(q, 'qs', canonical=False)
     if weights is None:
-        w = np.ones(len(q))
+        w = None
     else:
         w = _as_array(weights, 'weights', ())
         if w.shape != (len(q),):
@@ -166,6 +176,32 @@ def average(qs, weights=None):
         if not (w > 0.0).any():
             raise ValueError('Expected `weights` to have a positive entry, got all zeros.')
         w = w / w.max()
-    m = np.einsum('n,n...i,n...j->...ij', w, q, q)
+    if len(q) == 1:
+        # M = q q^T / |q|^2: its top eigenvector is the (canonical) unit quaternion itself.
+        return _unit_quat(q, 'qs')[0]
+    m = _outer_sum(q, w) if q.ndim == 2 else None
+    if m is None:
+        # Rare: extreme magnitudes, zeros or non-finite values (validated here); or (n, ..., 4).
+        unit = _unit_quat(q, 'qs', canonical=False)
+        m = np.einsum('n,n...i,n...j->...ij', np.ones(len(q)) if w is None else w, unit, unit)
     _, vectors = np.linalg.eigh(m)
     return _unit_quat(vectors[..., :, -1], 'average')
+
+
+def _outer_sum(q, w):
+    """
+    Return ``M = sum w_i q_i q_i^T / |q_i|^2`` of quaternions (n, 4), weights (n,) or None.
+
+    Returns None if some squared norm leaves the safe range.  Runs in cache-sized blocks of
+    rows; each block adds one (4, n) x (n, 4) matrix product (BLAS).
+    """
+    m = np.zeros((4, 4))
+    ones = np.ones(4)
+    for start in range(0, len(q), _BLOCK_ROWS):
+        rows = slice(start, start + _BLOCK_ROWS)
+        block = q[rows]
+        norm2 = np.square(block) @ ones
+        if not (norm2.min() >= _SAFE_NORM2_MIN and norm2.max() <= _SAFE_NORM2_MAX):  # also NaN
+            return None
+        m += (block.T * (1.0 / norm2 if w is None else w[rows] / norm2)) @ block
+    return m

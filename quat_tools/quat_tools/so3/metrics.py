@@ -104,6 +104,10 @@ def matrix_distance(R1, R2, tolerance=1e-3, project=False):
     return distance(q1, q2)
 
 
+# Up to this many candidates for a single query, nearest() computes in plain floats.
+_FLOAT_NEAREST_MAX = 8
+
+
 def nearest(query, candidates):
     """
     Return the candidate rotation closest to `query` (geodesic distance).
@@ -130,12 +134,21 @@ def nearest(query, candidates):
        (metric on SO(3)).
 
     """
-    query = _unit_quat(query, 'query', canonical=False)
+    single = _single_floats(query, 4)
+    query = _unit_quat(query, 'query', canonical=False) if single is None else None
     candidates = _unit_quat(candidates, 'candidates', canonical=False)
     if candidates.ndim != 2 or len(candidates) == 0:
         raise ValueError(
             f'Expected `candidates` to have shape (m, 4) with m >= 1, got {candidates.shape}.')
-    angles = distance(query[..., None, :], candidates)
+    if single is not None and len(candidates) <= _FLOAT_NEAREST_MAX:
+        # One query, a few candidates: the distances in plain floats.
+        unit = _float_split_norm(single)[0]
+        angles = np.array([_geodesic_distance(_FLOAT_OPS, unit, c)
+                           for c in candidates.tolist()])
+    else:
+        if query is None:
+            query = np.array(_float_split_norm(single)[0])
+        angles = _geodesic_distance(_ARRAY_OPS, query[..., None, :], candidates)
     index = angles.argmin(axis=-1)
     angle = np.take_along_axis(angles, index[..., None], axis=-1)[..., 0]
     if index.ndim == 0:

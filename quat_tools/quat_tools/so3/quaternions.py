@@ -21,11 +21,15 @@ is "apply ``q`` first, then ``p``"; ``x' = q x q*`` rotates a vector (Mason, Lec
 Imports: :mod:`._common`.
 """
 
+import math
+
 import numpy as np
 
 from ._common import (
-    _IDENTITY, _as_array, _canonical_floats, _canonical_unit_floats, _canonicalize_unit,
-    _check_finite, _float_split_norm, _single_floats, _stack_last, _unit_quat)
+    _ARRAY_OPS, _BLOCK_ROWS, _IDENTITY, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _array_sum_squares,
+    _as_array, _blockwise, _broadcast_view, _canonical_floats, _canonical_unit_floats,
+    _canonicalize_unit, _check_finite, _direct_unit, _float_split_norm, _single_floats,
+    _stack_last, _unit_quat)
 
 
 def _hamilton(p, q):
@@ -154,6 +158,10 @@ def conjugate(q):
        (conjugate; "inverse of rotation q is the conjugate q*").
 
     """
+    single = _single_floats(q, 4)
+    if single is not None:
+        x, y, z, w = _canonical_unit_floats(single)
+        return np.array(_canonical_floats([-x, -y, -z, w]))
     unit = _unit_quat(q, 'q')
     unit[..., :3] *= -1.0
     return _canonicalize_unit(unit)
@@ -265,6 +273,13 @@ def compose(qs):
         raise ValueError(f'Expected `qs` to have shape (n, ..., 4), got {items.shape}.')
     if len(items) == 0:
         return np.broadcast_to(np.array(_IDENTITY), items.shape[1:]).copy()
+    if items.ndim == 2 and len(items) > _FLOAT_CHAIN_MAX:
+        # A long chain of single rotations: the product of each cache-sized block of rows,
+        # then the product of those (q0 ... qn = (q0 ... qk)(qk+1 ...)...).
+        blocks = [_block_product(items[start:start + _BLOCK_ROWS])
+                  for start in range(0, len(items), _BLOCK_ROWS)]
+        if all(block is not None for block in blocks):
+            return compose(np.array(blocks))
     unit = _unit_quat(items, 'qs', canonical=False)
     if unit.ndim == 2 and len(unit) <= _FLOAT_CHAIN_MAX:
         # A short chain of single rotations: the product in plain floats is cheapest.
@@ -272,14 +287,29 @@ def compose(qs):
         for q in unit[1:].tolist():
             product = _hamilton(product, q)
         return np.array(_canonical_unit_floats(list(product)))
-    # Pairwise (tree) reduction keeps the order, q0 q1 ... qn = (q0 q1)(q2 q3)..., and takes
-    # log2(n) vectorized products instead of n Python-level ones.
-    product = np.moveaxis(unit, -1, 0)
+    return _unit_quat(np.moveaxis(_pairwise_product(np.moveaxis(unit, -1, 0)), 0, -1), 'product')
+
+
+def _pairwise_product(product):
+    """
+    Return the product (4, ...) of the chain of quaternions `product` (4, n, ...), n >= 1.
+
+    Pairwise (tree) reduction keeps the order, q0 q1 ... qn = (q0 q1)(q2 q3)..., and takes
+    log2(n) vectorized products instead of n Python-level ones.
+    """
     while product.shape[1] > 1:
         count = product.shape[1]
         pairs = np.stack(_hamilton(product[:, 0:count - 1:2], product[:, 1::2]))
         product = np.concatenate([pairs, product[:, count - 1:]], axis=1) if count % 2 else pairs
-    return _unit_quat(np.moveaxis(product[:, 0], 0, -1), 'product')
+    return product[:, 0]
+
+
+def _block_product(block):
+    """Product (4,) of the unit quaternions of a block (k, 4), or None if some norm is unsafe."""
+    result = _direct_unit(_ARRAY_OPS, block)
+    if result is None:
+        return None
+    return _pairwise_product(np.ascontiguousarray(result[0].T))
 
 
 def rotate(q, v):
@@ -305,10 +335,55 @@ def rotate(q, v):
        (rotation using unit quaternions, ``x' = q x q*``).
 
     """
-    q = _unit_quat(q, 'q', canonical=False)
+    q_single = _single_floats(q, 4)
+    v_single = _single_floats(v, 3, allow_zero=True)
+    if q_single is not None and v_single is not None:
+        return np.array(_rotated(*_float_split_norm(q_single, _SQRT2)[0], *v_single))
+    q = _as_array(q, 'q', (4,))
+    norm2 = _array_sum_squares(q)
+    if not (norm2.min(initial=1.0) >= _SAFE_NORM2_MIN
+            and norm2.max(initial=1.0) <= _SAFE_NORM2_MAX):  # also NaN
+        # Rare: extreme magnitudes, zeros or non-finite values (validated here).
+        q = _unit_quat(q, 'q', canonical=False)
+        norm2 = _array_sum_squares(q)
     v = _as_array(v, 'v', (3,))
     _check_finite(v, 'v')
-    u, w = q[..., :3], q[..., 3:]
-    t = np.cross(u, v)
-    t += t
-    return v + w * t + np.cross(u, t)
+    if q.ndim == 1 and v.ndim > 1:
+        # One rotation, many vectors: rotate the basis, then one matrix product (BLAS).
+        unit = _float_split_norm(q.tolist(), _SQRT2)[0]
+        columns = np.array([_rotated(*unit, *e) for e in np.eye(3).tolist()])
+        return (v.reshape(-1, 3) @ columns).reshape(v.shape)
+    lead = np.broadcast_shapes(q.shape[:-1], v.shape[:-1])
+    return _blockwise(_rotate_block, _broadcast_view(q, lead + (4,)), (3,),
+                      _broadcast_view(v, lead + (3,)), _broadcast_view(norm2, lead))
+
+
+# Unit quaternions scaled by this give the rotated vector without a factor 2.
+_SQRT2 = math.sqrt(2.0)
+
+
+def _rotated(x, y, z, w, vx, vy, vz):
+    """
+    Components of ``v + w t + u x t`` with ``t = u x v``, ``[u, w] = sqrt(2) q`` (unit ``q``).
+
+    That is ``v + 2 w (u x v) + 2 u x (u x v)`` of the unit quaternion, the
+    vector part of ``q v q*``.
+    """
+    tx = y * vz - z * vy
+    ty = z * vx - x * vz
+    tz = x * vy - y * vx
+    return (vx + (w * tx + (y * tz - z * ty)),
+            vy + (w * ty + (z * tx - x * tz)),
+            vz + (w * tz + (x * ty - y * tx)))
+
+
+def _rotate_block(q, v, norm2):
+    """Rotated vectors (n, 3) of vectors (n, 3) by quaternions (n, 4) of squared norms `norm2`."""
+    n = len(q)
+    columns = np.empty((7, n))  # contiguous components: faster products than strided ones
+    np.multiply(q.T, _SQRT2 / np.sqrt(norm2), out=columns[:4])
+    np.copyto(columns[4:], v.T)
+    out = np.empty((3, n))
+    for i, component in enumerate(_rotated(*columns)):
+        out[i] = component
+    return out.T

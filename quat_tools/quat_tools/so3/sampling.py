@@ -21,13 +21,16 @@ random draws take a ``numpy.random.Generator``, an int seed or None.
 Imports: :mod:`._common`, :mod:`.quaternions`, :mod:`.axangles`.
 """
 
+import functools
 import math
 
 import numpy as np
 
-from ._common import _BLOCK_ROWS, _split_norm, _unit_quat
+from ._common import (
+    _ARRAY_OPS, _BLOCK_ROWS, _FLOAT_OPS, _blockwise, _canonical_floats,
+    _canonical_unit_floats, _float_scale, _float_split_norm, _split_norm, _unit_quat)
 from .quaternions import multiply
-from .axangles import _quat_from_unit_axis
+from .axangles import _axis_factor_and_w, _quat_from_unit_axis
 
 
 def _as_generator(rng):
@@ -82,6 +85,11 @@ def sample_uniform(n, rng=None):
     """
     n = _as_count(n)
     generator = _as_generator(rng)
+    if n == 1:
+        values = generator.standard_normal(4).tolist()  # the draws of the array path
+        if any(values):
+            return np.array([_canonical_unit_floats(values)])
+        return _unit_quat(np.array([values]), 'sample')  # four exact zeros: the array error
     out = np.empty((n, 4))
     for start in range(0, n, _BLOCK_ROWS):
         block = out[start:start + _BLOCK_ROWS]
@@ -130,16 +138,20 @@ def sample_super_fibonacci(n):
     return _unit_quat(q, 'sample')
 
 
-def _versine_ratio(phi):
+def _versine_ratio(phi, ops=_ARRAY_OPS):
     """``(phi - sin(phi)) / phi^3``, by its Taylor series below 0.5 (no cancellation)."""
     phi2 = phi * phi
     series = (1.0 - phi2 / 20.0 * (1.0 - phi2 / 42.0 * (1.0 - phi2 / 72.0 * (
         1.0 - phi2 / 110.0 * (1.0 - phi2 / 156.0 * (1.0 - phi2 / 210.0)))))) / 6.0
-    big = np.maximum(phi, 0.5)
-    return np.where(phi < 0.5, series, (big - np.sin(big)) / big ** 3)
+    big = ops.maximum(phi, 0.5)
+    return ops.where(phi < 0.5, series, (big - ops.sin(big)) / big ** 3)
 
 
-def _sample_ball_angles(max_angle, u):
+# Below this, sin(h) / h is 1 in float64 (1 - h^2/6 rounds to 1).
+_SINC_ONE_BELOW = 1e-8
+
+
+def _sample_ball_angles(max_angle, u, ops=_ARRAY_OPS):
     """
     Angles with density proportional to ``1 - cos(theta)`` on [0, max_angle].
 
@@ -150,16 +162,18 @@ def _sample_ball_angles(max_angle, u):
     and increasing in ``x`` and ``x = cbrt(u)`` lies right of the root, so
     Newton's method converges monotonically; it is clipped to [0, 1].
     """
-    target = u * _versine_ratio(max_angle)
-    x = np.cbrt(u)
+    target = u * _versine_ratio(max_angle, _FLOAT_OPS)
+    x = ops.cbrt(u)
     for _ in range(50):
         phi = max_angle * x
-        residual = x ** 3 * _versine_ratio(phi) - target
-        half_sinc = np.sinc(phi / (2.0 * np.pi))  # sin(phi/2) / (phi/2)
+        residual = x ** 3 * _versine_ratio(phi, ops) - target
+        half = 0.5 * phi
+        half_sinc = ops.where(half > _SINC_ONE_BELOW,
+                              ops.sin(half) / ops.maximum(half, _SINC_ONE_BELOW), 1.0)
         slope = 0.5 * x * x * half_sinc * half_sinc
-        step = np.divide(residual, slope, out=np.zeros_like(x), where=slope > 0.0)
-        x = np.clip(x - step, 0.0, 1.0)
-        if not (np.abs(step) > 1e-15 * x).any():
+        step = ops.where(slope > 0.0, residual / ops.maximum(slope, 1e-300), 0.0)
+        x = ops.minimum(ops.maximum(x - step, 0.0), 1.0)
+        if not ops.any(ops.abs(step) > 1e-15 * x):
             break
     return max_angle * x
 
@@ -206,9 +220,22 @@ def sample_near(center, max_angle, n, rng=None):
     max_angle = min(float(max_angle), math.pi)
     n = _as_count(n)
     generator = _as_generator(rng)
+    if n == 1:
+        # One sample: the same draws and formulas in plain floats.
+        axis = generator.standard_normal(3).tolist()
+        angle = _sample_ball_angles(max_angle, generator.random(), _FLOAT_OPS)
+        factor, w = _axis_factor_and_w(_FLOAT_OPS, angle)
+        unit_axis = _float_split_norm(axis)[0] if any(axis) else [1.0, 0.0, 0.0]
+        delta = _canonical_floats(_float_scale(unit_axis, factor) + [w])
+        return multiply(center, delta)[None]
     axis = generator.standard_normal((n, 3))
     u = generator.random(n)
+    delta = _blockwise(functools.partial(_ball_block, max_angle), axis, (4,), u)
+    return multiply(center, delta) if n else delta
+
+
+def _ball_block(max_angle, axis, u):
+    """Rotations (k, 4) by angles of quantiles `u` (k,) about normal draws `axis` (k, 3)."""
     unit_axis, norm = _split_norm(axis)
     unit_axis[norm == 0.0] = (1.0, 0.0, 0.0)
-    delta = _quat_from_unit_axis(unit_axis, _sample_ball_angles(max_angle, u))
-    return multiply(center, delta) if n else delta
+    return _quat_from_unit_axis(unit_axis, _sample_ball_angles(max_angle, u))
