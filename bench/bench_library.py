@@ -20,6 +20,10 @@ each: quaternions, matrices, axis + angle vs rotation vector, Euler angles) and 
 arrays. Timings are interleaved; the figure is time per element vs N (``scaling.png``).
 """
 
+import functools
+import math
+import operator
+
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
@@ -45,17 +49,54 @@ def _inputs(n, seed=1):
         angle = float(angle)  # what a service request holds
     rotvec = axis * np.asarray(angle)[..., None]
     euler = rng.uniform(-1.5, 1.5, shape + (3,))
-    return {'p': p, 'q': q, 'matrix': matrix, 'axis': axis, 'angle': angle,
-            'rotvec': rotvec, 'euler': euler, 'rng': np.random.default_rng(seed), 'n': n}
+    return {'p': p, 'q': q, 'matrix': matrix, 'matrix2': Rotation.from_quat(q).as_matrix(),
+            'axis': axis, 'angle': angle, 'rotvec': rotvec, 'euler': euler,
+            'vectors': rng.standard_normal(shape + (3,)), 'weights': rng.uniform(0.0, 1.0, n),
+            'rng': np.random.default_rng(seed), 'n': n}
+
+
+# sample_near: radius of the ball in the bench, and scipy's way to sample it (no ball sampler
+# in scipy): uniform rotations from Rotation.random, kept if within the radius of the center
+# (rejection sampling, the exact law). The fraction kept is (r - sin r) / pi.
+BALL_RADIUS = np.pi / 2
+_BALL_FRACTION = (BALL_RADIUS - np.sin(BALL_RADIUS)) / np.pi
+
+
+def scipy_sample_near(center, n, rng):
+    """Return ``n`` rotations uniform within BALL_RADIUS of ``center``, by rejection, scipy."""
+    center = Rotation.from_quat(center)
+    kept, count = [], 0
+    while count < n:
+        draws = Rotation.random(int((n - count) / _BALL_FRACTION * 1.1) + 8, rng=rng)
+        inside = draws[(center.inv() * draws).magnitude() <= BALL_RADIUS]
+        kept.append(inside)
+        count += len(inside)
+    return Rotation.concatenate(kept)[:n].as_quat()
+
+
+def scipy_compose(r):
+    """
+    Return the product r[0] r[1] ... r[-1] of a Rotation chain, the vectorized scipy way.
+
+    Pairwise (tree) reduction with Rotation's vectorized ``*``: log2(n) products of arrays.
+    scipy has no reduction for composition; ``functools.reduce(operator.mul, r)`` does n
+    Python-level products instead (:func:`compose_loop_time`, in RESULTS.md next to the table).
+    """
+    while len(r) > 1:
+        pairs = r[0:len(r) - 1:2] * r[1::2]
+        r = Rotation.concatenate([pairs, r[-1:]]) if len(r) % 2 else pairs
+    return r.as_quat()
 
 
 def operations(d):
     """Return {operation: (ours, scipy)} as zero-argument callables on the inputs ``d``."""
     p, q, m, n, rng = d['p'], d['q'], d['matrix'], d['n'], d['rng']
     axis, angle, rotvec, euler = d['axis'], d['angle'], d['rotvec'], d['euler']
+    m2, v, weights = d['matrix2'], d['vectors'], d['weights']
     many = p.reshape(-1, 4)
     ends = np.stack([many[0], q.reshape(-1, 4)[0]])
     times = np.linspace(0.0, 1.0, n)
+    points = max(n, 2)  # interpolate() needs two points at least
     return {
         'quat_to_matrix': (lambda: so3.quat_to_matrix(p),
                            lambda: Rotation.from_quat(p).as_matrix()),
@@ -75,22 +116,38 @@ def operations(d):
                           lambda: Rotation.from_euler('xyz', euler).as_quat()),
         'sample_uniform': (lambda: so3.sample_uniform(n, rng),
                            lambda: Rotation.random(n, rng=rng).as_quat()),
-        # Not in the issue's list; same comparison with the output form of as_rotvec.
         'quat_to_rotvec': (lambda: so3.quat_to_rotvec(p),
                            lambda: Rotation.from_quat(p).as_rotvec()),
-        # The planner additions: N points on one slerp path, the mean of N rotations, the
-        # nearest of N candidates to one query.
+        'rotvec_to_quat': (lambda: so3.rotvec_to_quat(rotvec),
+                           lambda: Rotation.from_rotvec(rotvec).as_quat()),
+        'rotate': (lambda: so3.rotate(p, v),
+                   lambda: Rotation.from_quat(p).apply(v)),
+        'compose': (lambda: so3.compose(many),
+                    lambda: scipy_compose(Rotation.from_quat(many))),
+        'matrix_distance': (lambda: so3.matrix_distance(m, m2),
+                            lambda: (Rotation.from_matrix(m).inv()
+                                     * Rotation.from_matrix(m2)).magnitude()),
+        # N points on one slerp path, the mean of N rotations, the nearest of N candidates to
+        # one query, N samples in a ball.
         'slerp': (lambda: so3.slerp(ends[0], ends[1], times),
                   lambda: Slerp([0.0, 1.0], Rotation.from_quat(ends))(times).as_quat()),
+        'interpolate': (lambda: so3.interpolate(ends[0], ends[1], n=points),
+                        lambda: Slerp([0.0, 1.0], Rotation.from_quat(ends))(
+                            np.linspace(0.0, 1.0, points)).as_quat()),
         'average': (lambda: so3.average(many),
                     lambda: Rotation.from_quat(many).mean().as_quat()),
+        'average_weighted': (lambda: so3.average(many, weights),
+                             lambda: Rotation.from_quat(many).mean(weights).as_quat()),
         'nearest': (lambda: so3.nearest(ends[0], many),
                     lambda: _scipy_nearest(ends[0], many)),
+        'sample_near': (lambda: so3.sample_near(ends[1], BALL_RADIUS, n, rng),
+                        lambda: scipy_sample_near(ends[1], n, rng)),
     }
 
 
-# Rows beyond the issue's list of operations: reported, but not in the targets, summary or plot.
-EXTRA_ROWS = ('quat_to_rotvec', 'slerp', 'average', 'nearest')
+# Rows reported without a target (none: every public operation with a scipy counterpart has
+# the target).
+EXTRA_ROWS = ()
 
 SCIPY_NAMES = {
     'quat_to_matrix': 'from_quat().as_matrix()',
@@ -103,9 +160,16 @@ SCIPY_NAMES = {
     'euler_to_quat': "from_euler('xyz').as_quat()",
     'sample_uniform': 'Rotation.random(n).as_quat()',
     'quat_to_rotvec': 'from_quat().as_rotvec()',
+    'rotvec_to_quat': 'from_rotvec().as_quat()',
+    'rotate': 'from_quat(q).apply(v)',
+    'compose': 'tree of r[0::2] * r[1::2] (n in a chain)',
+    'matrix_distance': '(from_matrix(R1).inv() * from_matrix(R2)).magnitude()',
     'slerp': 'Slerp([0, 1], r)(t).as_quat()',
+    'interpolate': 'Slerp([0, 1], r)(linspace(0, 1, max(n, 2))).as_quat()',
     'average': 'Rotation.mean().as_quat()',
+    'average_weighted': 'Rotation.mean(weights).as_quat()',
     'nearest': 'argmin((r.inv() * rs).magnitude())',
+    'sample_near': 'Rotation.random, kept within pi/2 (rejection)',
 }
 
 
@@ -114,6 +178,15 @@ def _scipy_nearest(query, candidates):
     angles = (Rotation.from_quat(query).inv() * Rotation.from_quat(candidates)).magnitude()
     index = int(np.argmin(angles))
     return index, angles[index], angles
+
+
+def compose_loop_time(n=1_000):
+    """Seconds of the Python loop ``functools.reduce(operator.mul, r)`` over n Rotations."""
+    r = Rotation.from_quat(_inputs(n)['p'])
+    rotations = list(r)
+    timing = side_by_side({'loop': lambda: functools.reduce(operator.mul, rotations).as_quat(),
+                           'tree': lambda: scipy_compose(r)}, 3)
+    return timing['loop'].best, timing['tree'].best
 
 
 def _same_rotations(a, b):
@@ -149,10 +222,18 @@ def check_agreement():
                 problems.append(f'{name} (N={n}) differs from scipy')
         close('distance', ours['distance'], theirs['distance'], 1e-7)
         close('quat_to_euler', ours['quat_to_euler'], theirs['quat_to_euler'])
-        for name in ('slerp', 'average'):
+        for name in ('slerp', 'interpolate', 'average', 'average_weighted', 'rotvec_to_quat',
+                     'compose'):
             if not _same_rotations(ours[name], theirs[name]):
                 problems.append(f'{name} (N={n}) differs from scipy')
         close('nearest', ours['nearest'][2], theirs['nearest'][2], 1e-7)
+        close('rotate', ours['rotate'], theirs['rotate'], 1e-12)
+        close('matrix_distance', ours['matrix_distance'], theirs['matrix_distance'], 1e-7)
+        # Random draws differ; both must lie in the ball around the same center.
+        center = d['q'].reshape(-1, 4)[0]
+        for side, samples in (('ours', ours['sample_near']), ('scipy', theirs['sample_near'])):
+            if not np.all(so3.distance(center, samples) <= BALL_RADIUS * (1.0 + 1e-9)):
+                problems.append(f'sample_near (N={n}): {side} outside the ball')
     return problems
 
 
@@ -176,7 +257,8 @@ def run(quick=False, log=print):
     return {'sizes': sizes, 'table_sizes': tuple(s for s in TABLE_SIZES if s <= large)
             if not quick else (1, 1_000, large), 'results': results,
             'agreement': check_agreement(), 'scipy_names': SCIPY_NAMES,
-            'extra_rows': EXTRA_ROWS}
+            'extra_rows': EXTRA_ROWS, 'compose_loop': compose_loop_time(),
+            'ball_fraction': _BALL_FRACTION}
 
 
 def plot(data, path):
@@ -187,7 +269,11 @@ def plot(data, path):
 
     sizes = data['sizes']
     names = [name for name in SCIPY_NAMES if name not in EXTRA_ROWS]
-    fig, axes = plt.subplots(3, 3, figsize=(9.0, 7.0), sharex=True)
+    columns = 5
+    rows = math.ceil(len(names) / columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(12.0, 2.2 * rows + 0.6), sharex=True)
+    for ax in axes.flat[len(names):]:
+        ax.set_visible(False)
     for ax, name in zip(axes.flat, names):
         for side, style in (('ours', '-o'), ('scipy', '--s')):
             per_element = [data['results'][(name, n)][side].best / n for n in sizes]
@@ -196,8 +282,9 @@ def plot(data, path):
         ax.set_title(name, fontsize=9)
         ax.tick_params(labelsize=7)
         ax.grid(True, which='major', alpha=0.3)
-    for ax in axes[-1]:
+    for ax in axes.flat[len(names) - columns:len(names)]:
         ax.set_xlabel('N', fontsize=8)
+        ax.xaxis.set_tick_params(labelbottom=True)
     for ax in axes[:, 0]:
         ax.set_ylabel('s per element', fontsize=8)
     axes.flat[0].legend(fontsize=7)

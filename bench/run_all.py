@@ -80,6 +80,18 @@ def library_section(data, quick):
         verdict = '(no target)' if extra else ('yes' if met else '**no**')
         lines.append(f'| `{name}`{extra} | `{scipy_name}` | ' + ' | '.join(cells)
                      + f' | {verdict} |')
+    if 'compose_loop' in data:
+        loop, tree = data['compose_loop']
+        lines += ['', f'`compose` counterpart: the chain product with scipy written as a pairwise '
+                  f'tree of vectorized `r[0::2] * r[1::2]`; the plain Python loop '
+                  f'`functools.reduce(operator.mul, r)` takes {fmt_time(loop)} for 1,000 '
+                  f'rotations, against {fmt_time(tree)} for the tree (same run).']
+    if 'ball_fraction' in data:
+        lines += ['', '`sample_near` counterpart: scipy has no ball sampler; the exact way with '
+                  'scipy is rejection: `Rotation.random`, kept when within the radius (pi/2 '
+                  f"here, {100 * data['ball_fraction']:.1f} % kept).", '',
+                  '`interpolate` at N = 1 returns 2 points (its minimum); `compose` multiplies '
+                  'a chain of N rotations.']
     floors = data.get('numpy_floors', {})
     if floors:
         lines += ['', 'numpy-only lower bounds (less work than any correct implementation, '

@@ -147,6 +147,13 @@ def _versine_ratio(phi, ops=_ARRAY_OPS):
     return ops.where(phi < 0.5, series, (big - ops.sin(big)) / big ** 3)
 
 
+# Newton stops when every step is below this times x.  Convergence is quadratic, so the error
+# after such a step is of the order of its square; a tighter bound (1e-15) is never met near
+# phi = 0.5, where (phi - sin(phi)) / phi^3 has about 1e-15 relative rounding noise, and made
+# every block run all 50 iterations.
+_NEWTON_STEP_TOLERANCE = 1e-13
+
+
 # Below this, sin(h) / h is 1 in float64 (1 - h^2/6 rounds to 1).
 _SINC_ONE_BELOW = 1e-8
 
@@ -173,7 +180,7 @@ def _sample_ball_angles(max_angle, u, ops=_ARRAY_OPS):
         slope = 0.5 * x * x * half_sinc * half_sinc
         step = ops.where(slope > 0.0, residual / ops.maximum(slope, 1e-300), 0.0)
         x = ops.minimum(ops.maximum(x - step, 0.0), 1.0)
-        if not ops.any(ops.abs(step) > 1e-15 * x):
+        if not ops.any(ops.abs(step) > _NEWTON_STEP_TOLERANCE * x):
             break
     return max_angle * x
 
