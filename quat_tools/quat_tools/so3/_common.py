@@ -343,15 +343,20 @@ def _blockwise(kernel, a, out_tail, *more):
     Return ``kernel(a, *more)`` for ``a`` of shape (..., k), evaluated by row blocks.
 
     Each array of `more` has the leading shape of `a` (its own trailing shape, if any, follows).
+    A kernel may return None (say, for input it does not handle); then this returns None.
     """
     flat = a.reshape(-1, a.shape[-1])
     more = [m.reshape((len(flat),) + m.shape[a.ndim - 1:]) for m in more]
     if len(flat) <= _BLOCK_ROWS:
-        return kernel(flat, *more).reshape(a.shape[:-1] + out_tail)
+        result = kernel(flat, *more)
+        return None if result is None else result.reshape(a.shape[:-1] + out_tail)
     out = np.empty((len(flat),) + out_tail)
     for start in range(0, len(flat), _BLOCK_ROWS):
         rows = slice(start, start + _BLOCK_ROWS)
-        out[rows] = kernel(flat[rows], *[m[rows] for m in more])
+        result = kernel(flat[rows], *[m[rows] for m in more])
+        if result is None:
+            return None
+        out[rows] = result
     return out.reshape(a.shape[:-1] + out_tail)
 
 

@@ -37,6 +37,9 @@ from .matrices import matrix_to_quat, quat_to_matrix
 _X_AXIS = (1.0, 0.0, 0.0)
 
 
+_ONES = np.ones(3)
+
+
 def _axis_angle_from_unit(ops, vector, w):
     """Axis and angle of canonical unit quaternions, given as vector part and w."""
     axis, sin_half = ops.split_norm(vector)
@@ -275,11 +278,10 @@ def rotvec_to_quat(rotvec):
             factor, w = _axis_factor_and_w(_FLOAT_OPS, angle)
             return np.array(_canonical_floats(_float_scale(unit, factor) + [w]))
     v = _as_array(rotvec, 'rotvec', (3,))
-    norm2 = _array_sum_squares(v)
-    if _safe_or_zero(v, norm2):
-        # Common case (this also validates): the angle is the plain norm, and the rotation
-        # vector itself is the axis of that length.
-        return _blockwise(_rotvec_block, v, (4,), norm2)
+    q = _blockwise(_rotvec_block, v, (4,))
+    if q is not None:
+        return q
+    # Rare: extreme magnitudes or non-finite values (validated here).
     _check_finite(v, 'rotvec')
     axis, angle = _split_norm(v)
     if not np.isfinite(angle).all():
@@ -297,8 +299,17 @@ def _safe_or_zero(v, norm2):
     return not small.any() or not (v[small] != 0.0).any()
 
 
-def _rotvec_block(v, norm2):
-    """Quaternions (n, 4) of rotation vectors (n, 3) of squared norms safe or zero."""
+def _rotvec_block(v):
+    """
+    Quaternions (n, 4) of rotation vectors (n, 3); None if some squared norm is unsafe.
+
+    The angle is the plain norm (validated: zero or in the safe range), and the rotation vector
+    itself is the axis of that length.
+    """
+    with np.errstate(over='ignore'):  # an overflow is unsafe
+        norm2 = np.square(v) @ _ONES  # a matrix-vector product: faster than einsum here
+    if not _safe_or_zero(v, norm2):
+        return None
     angle = np.sqrt(norm2)
     # Zero vectors: any non-zero stand-in length gives the factor 0, the identity.
     return _quat_from_unit_axis(v, angle, np.maximum(angle, _SAFE_NORM2_MIN))

@@ -200,7 +200,8 @@ def _outer_sum(q, w):
     for start in range(0, len(q), _BLOCK_ROWS):
         rows = slice(start, start + _BLOCK_ROWS)
         block = q[rows]
-        norm2 = np.square(block) @ ones
+        with np.errstate(over='ignore'):  # an overflow is unsafe
+            norm2 = np.square(block) @ ones
         if not (norm2.min() >= _SAFE_NORM2_MIN and norm2.max() <= _SAFE_NORM2_MAX):  # also NaN
             return None
         m += (block.T * (1.0 / norm2 if w is None else w[rows] / norm2)) @ block
