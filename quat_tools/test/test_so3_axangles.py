@@ -119,3 +119,38 @@ def test_axis_angle_half_turns_are_canonical_on_the_array_path():
         assert 0.0 <= q[3] < 1e-15
         if q[3] == 0.0:
             assert q[np.flatnonzero(q[:3])[0]] > 0.0
+
+
+BLOCK = so3._common._BLOCK_ROWS
+
+
+def test_rotvec_to_quat_single_float_path_matches_scipy():
+    rng = np.random.default_rng(21)
+    special = [np.zeros(3), np.array([0.0, 0.0, math.pi]), np.array([1e-9, 0.0, 0.0])]
+    for rotvec in list(rng.normal(size=(20, 3)) * 2.0) + special:
+        ref = Rotation.from_rotvec(rotvec).as_quat()
+        for form in (rotvec, list(rotvec), tuple(rotvec.tolist())):
+            q = so3.rotvec_to_quat(form)
+            assert q.shape == (4,)
+            assert_canonical_unit(q[None])
+            assert_same_rotation(q[None], ref[None], atol=1e-15)
+    np.testing.assert_array_equal(so3.rotvec_to_quat([0.0, 0.0, 0.0]), [0.0, 0.0, 0.0, 1.0])
+    assert so3.rotvec_to_quat([1e-300, 0.0, 0.0])[0] == pytest.approx(5e-301, rel=1e-15)
+
+
+@pytest.mark.parametrize('n', [BLOCK - 1, BLOCK, BLOCK + 1, 2 * BLOCK + 3])
+def test_rotvec_to_quat_row_blocks_match_scipy(n):
+    rng = np.random.default_rng(n)
+    rotvec = rng.normal(size=(n, 3)) * 2.0
+    rotvec[n // 2] = 0.0  # zero vectors stay on the fast path
+    ref = Rotation.from_rotvec(rotvec).as_quat()
+    q = so3.rotvec_to_quat(rotvec)
+    assert_canonical_unit(q)
+    assert_same_rotation(q, ref, atol=1e-14)
+    np.testing.assert_array_equal(q[n // 2], [0.0, 0.0, 0.0, 1.0])
+    # An extreme row in the last block: every block again on the scale-invariant path.
+    rotvec[-1] = [3e-300, 4e-300, 0.0]
+    q = so3.rotvec_to_quat(rotvec.reshape(1, n, 3))
+    assert q.shape == (1, n, 4)
+    assert_same_rotation(q[0, :-1], ref[:-1], atol=1e-14)
+    np.testing.assert_allclose(q[0, -1], [1.5e-300, 2e-300, 0.0, 1.0], rtol=1e-14)

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 from quat_tools import so3
 from scipy.spatial.transform import Rotation, Slerp
-from so3_cases import assert_same_rotation
+from so3_cases import assert_canonical_unit, assert_same_rotation
 
 pytestmark = pytest.mark.filterwarnings('error')
 
@@ -132,3 +132,56 @@ def test_average_errors():
 def test_interpolate_refuses_a_step_too_small_for_memory(max_step):
     with pytest.raises(ValueError, match='max_step'):
         so3.interpolate([0.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.0], max_step=max_step)
+
+
+BLOCK = so3._common._BLOCK_ROWS
+
+
+def _geodesic_oracle(q0, q1, t):
+    """q0 exp(t log(q0^-1 q1)) with scipy (rotation vectors), for any t."""
+    r0 = Rotation.from_quat(q0)
+    relative = (r0.inv() * Rotation.from_quat(q1)).as_rotvec()
+    return (r0 * Rotation.from_rotvec(np.multiply.outer(np.asarray(t), relative))).as_quat()
+
+
+def test_slerp_float_path_for_a_few_steps_matches_scipy():
+    rng = np.random.default_rng(41)
+    for q0, q1 in zip(rng.normal(size=(10, 4)), rng.normal(size=(10, 4))):
+        for t in (0.3, [0.0], [0.0, 0.25, 1.0], np.linspace(-0.5, 1.5, 8), np.linspace(0, 1, 9)):
+            out = so3.slerp(list(q0), q1, t)
+            assert out.shape == np.shape(t) + (4,)
+            assert_canonical_unit(np.reshape(out, (-1, 4)))
+            assert_same_rotation(out, _geodesic_oracle(q0, q1, t), atol=1e-14)
+    q = rng.normal(size=4)
+    assert_same_rotation(so3.slerp(q, -q, [0.0, 0.5, 1.0]), np.tile(q, (3, 1)), atol=1e-15)
+
+
+def test_interpolate_two_points_is_the_ends():
+    rng = np.random.default_rng(42)
+    q0, q1 = rng.normal(size=(2, 4))
+    path = so3.interpolate(q0, q1, n=2)
+    assert_same_rotation(path, np.stack([q0, q1]), atol=1e-15)
+    np.testing.assert_array_equal(path[0], so3.canonicalize(q0))
+
+
+def test_average_of_one_rotation_is_itself():
+    q = np.array([[0.0, 0.0, -0.6, -0.8]]) * 5.0
+    np.testing.assert_allclose(so3.average(q), [0.0, 0.0, 0.6, 0.8], atol=1e-16)
+    np.testing.assert_allclose(so3.average(q, [2.5]), [0.0, 0.0, 0.6, 0.8], atol=1e-16)
+    assert so3.average(np.ones((1, 3, 4))).shape == (3, 4)
+
+
+@pytest.mark.parametrize('n', [2, BLOCK, BLOCK + 1, 2 * BLOCK + 3])
+def test_average_row_blocks_match_scipy(n):
+    rng = np.random.default_rng(n)
+    center = Rotation.random(random_state=n)
+    rotations = center * Rotation.from_rotvec(rng.normal(size=(n, 3)) * 0.3)
+    qs = rotations.as_quat() * rng.choice([-2.0, 0.5], size=(n, 1))  # signs and norms vary
+    weights = rng.uniform(0.0, 3.0, n)
+    ref = rotations.mean().as_quat()[None]
+    ref_weighted = rotations.mean(weights).as_quat()[None]
+    assert_same_rotation(so3.average(qs)[None], ref, atol=1e-12)
+    assert_same_rotation(so3.average(qs, weights)[None], ref_weighted, atol=1e-12)
+    qs[-1] *= 1e-170  # an extreme norm: the validating, scale-invariant path
+    assert_same_rotation(so3.average(qs)[None], ref, atol=1e-12)
+    assert_same_rotation(so3.average(qs, weights)[None], ref_weighted, atol=1e-12)

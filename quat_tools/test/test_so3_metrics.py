@@ -90,3 +90,17 @@ def test_nearest():
     assert index.shape == (7,) and angle.shape == (7,) and angles.shape == (7, 500)
     with pytest.raises(ValueError, match='`candidates`'):
         so3.nearest(query, np.zeros((0, 4)))
+
+
+def test_nearest_single_query_float_path_matches_scipy():
+    rng = np.random.default_rng(51)
+    for m in (1, 2, 8, 9, 50):
+        query = rng.normal(size=4)
+        candidates = rng.normal(size=(m, 4))
+        ref = (Rotation.from_quat(query).inv() * Rotation.from_quat(candidates)).magnitude()
+        for form in (query, list(query)):
+            index, angle, angles = so3.nearest(form, candidates)
+            assert isinstance(index, int) and isinstance(angle, float)
+            assert angles.shape == (m,)
+            np.testing.assert_allclose(angles, ref, atol=1e-12)
+            assert index == int(np.argmin(ref)) and angle == angles[index]

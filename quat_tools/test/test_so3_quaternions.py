@@ -147,3 +147,73 @@ def test_rotate_matches_scipy():
     np.testing.assert_allclose(so3.rotate(q, v), Rotation.from_quat(q).apply(v), atol=1e-13)
     np.testing.assert_allclose(so3.rotate(q[0], v[:3]), Rotation.from_quat(q[0]).apply(v[:3]),
                                atol=1e-14)
+
+
+BLOCK = so3._common._BLOCK_ROWS
+
+
+def test_rotate_single_rotation_and_vector_float_path():
+    rng = np.random.default_rng(31)
+    for q, v in zip(rng.normal(size=(20, 4)) * 3.0, rng.normal(size=(20, 3))):
+        ref = Rotation.from_quat(q).apply(v)
+        for q_form, v_form in ((q, v), (list(q), list(v)), (tuple(q.tolist()), v)):
+            out = so3.rotate(q_form, v_form)
+            assert out.shape == (3,)
+            np.testing.assert_allclose(out, ref, atol=1e-14)
+    np.testing.assert_array_equal(so3.rotate([0.0, 0.0, 0.0, 2.0], [0.0, 0.0, 0.0]), [0, 0, 0])
+    np.testing.assert_allclose(so3.rotate([0.0, 0.0, 1.0, 1.0], [1.0, 0.0, 0.0]), [0, 1, 0],
+                               atol=1e-15)
+
+
+@pytest.mark.parametrize('n', [2, BLOCK, BLOCK + 1, 2 * BLOCK + 3])
+def test_rotate_row_blocks_and_broadcasting_match_scipy(n):
+    rng = np.random.default_rng(n)
+    q = rng.normal(size=(n, 4))
+    v = rng.normal(size=(n, 3)) * 10.0
+    ref = Rotation.from_quat(q).apply(v)
+    np.testing.assert_allclose(so3.rotate(q, v), ref, atol=1e-13)
+    # one rotation, many vectors (through the rotated basis) and many rotations, one vector
+    np.testing.assert_allclose(so3.rotate(q[0], v), Rotation.from_quat(q[0]).apply(v),
+                               atol=1e-13)
+    np.testing.assert_allclose(so3.rotate(q, v[0]), Rotation.from_quat(q).apply(v[0]),
+                               atol=1e-13)
+    # extreme magnitudes: scale-invariant validation path
+    np.testing.assert_allclose(so3.rotate(q * 1e-160, v), ref, atol=1e-13)
+
+
+def test_rotate_shapes_broadcast():
+    rng = np.random.default_rng(32)
+    q = rng.normal(size=(2, 1, 4))
+    v = rng.normal(size=(3, 3))
+    out = so3.rotate(q, v)
+    assert out.shape == (2, 3, 3)
+    for i in range(2):
+        np.testing.assert_allclose(out[i], Rotation.from_quat(q[i, 0]).apply(v), atol=1e-14)
+    assert so3.rotate(q[0, 0], v.reshape(3, 1, 3)).shape == (3, 1, 3)
+
+
+def test_conjugate_single_float_path():
+    rng = np.random.default_rng(33)
+    for q in list(rng.normal(size=(10, 4))) + [np.array([1.0, 0.0, 0.0, 0.0]),
+                                               np.array([0.0, -2.0, 0.0, 0.0])]:
+        out = so3.conjugate(list(q))
+        assert_canonical_unit(out[None])
+        assert_same_rotation(out[None], Rotation.from_quat(q).inv().as_quat()[None],
+                             atol=1e-15)
+        np.testing.assert_array_equal(out, so3.conjugate(q[None])[0])
+
+
+@pytest.mark.parametrize('n', [600, BLOCK + 1, 2 * BLOCK + 7])
+def test_compose_long_chain_in_row_blocks_matches_scipy(n):
+    rng = np.random.default_rng(n)
+    qs = rng.normal(size=(n, 4))
+    rotations = Rotation.from_quat(qs)
+    product = rotations[0]
+    for i in range(1, n):  # the plain left-to-right product, independent of our tree
+        product = product * rotations[i]
+    ref = product.as_quat()[None]
+    ours = so3.compose(qs)
+    assert_canonical_unit(ours[None])
+    assert_same_rotation(ours[None], ref, atol=1e-11)
+    qs[-1] *= 1e-170  # an extreme norm: the whole chain on the validating path
+    assert_same_rotation(so3.compose(qs)[None], ref, atol=1e-11)

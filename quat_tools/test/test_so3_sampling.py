@@ -136,3 +136,46 @@ def test_sample_near_zero_radius_and_whole_group():
     q = so3.sample_near(center, 10.0, 20000, rng=2)  # radius above pi: all of SO(3)
     assert stats.kstest(angles_of(q), haar_angle_cdf).pvalue > 1e-3
     assert so3.sample_near(center, 0.5, 0).shape == (0, 4)
+
+
+def test_sample_uniform_single_draw_is_the_normalized_normals():
+    for seed in range(5):
+        draws = np.random.default_rng(seed).standard_normal(4)
+        expected = draws / np.linalg.norm(draws) * np.sign(draws[3])
+        q = so3.sample_uniform(1, rng=seed)
+        assert q.shape == (1, 4)
+        np.testing.assert_allclose(q[0], expected, atol=1e-16)
+
+
+def test_sample_near_single_sample_matches_the_inverse_cdf():
+    from scipy.optimize import brentq
+    center = Rotation.random(random_state=61)
+    for max_angle in (1e-6, 0.3, 1.5, 3.0, math.pi):
+        for seed in range(3):
+            q = so3.sample_near(center.as_quat(), max_angle, 1, rng=seed)
+            assert q.shape == (1, 4)
+            assert_canonical_unit(q)
+            # the same draws as the sampler: 3 normals for the axis, then one uniform
+            generator = np.random.default_rng(seed)
+            axis = generator.standard_normal(3)
+            u = generator.random()
+            normalizer = max_angle - math.sin(max_angle)
+            if max_angle < 1e-3:
+                theta = max_angle * u ** (1.0 / 3.0)  # (t/m)^3 law, relative error ~m^2
+            else:
+                theta = brentq(lambda t: t - math.sin(t) - u * normalizer, 0.0, max_angle,
+                               xtol=1e-15)
+            ref = center * Rotation.from_rotvec(axis / np.linalg.norm(axis) * theta)
+            angle = (ref.inv() * Rotation.from_quat(q[0])).magnitude()
+            assert angle <= 1e-9 * max_angle + 1e-15
+
+
+def test_sample_near_in_row_blocks_stays_in_the_ball():
+    n = 2 * so3._common._BLOCK_ROWS + 3
+    center = Rotation.random(random_state=62)
+    q = so3.sample_near(center.as_quat(), 0.7, n, rng=63)
+    assert q.shape == (n, 4)
+    assert_canonical_unit(q)
+    theta = (center.inv() * Rotation.from_quat(q)).magnitude()
+    assert np.all(theta <= 0.7 * (1.0 + 1e-12))
+    assert stats.kstest(theta, lambda t: (t - np.sin(t)) / (0.7 - math.sin(0.7))).pvalue > 1e-3
