@@ -278,12 +278,26 @@ def numpy_floors(quick):
         np.multiply(axis, np.sin(half)[:, None], out=out[:, :3])
         return out
 
+    def norm_sin_cos_scale():
+        out = np.empty((n, 4))
+        norm = np.sqrt(np.einsum('ij,ij->i', rotvec, rotvec))
+        half = 0.5 * norm
+        np.cos(half, out=out[:, 3])
+        np.multiply(rotvec, (np.sin(half) / norm)[:, None], out=out[:, :3])
+        return out
+
     t = side_by_side({
         'q2m bound': nine_products, 'q2m ours': lambda: so3.quat_to_matrix(q),
         'q2m scipy': lambda: Rotation.from_quat(q).as_matrix(),
         'aa bound': sin_cos_scale, 'aa ours': lambda: so3.axis_angle_to_quat(axis, angle),
-        'aa scipy': lambda: Rotation.from_rotvec(rotvec).as_quat()}, 3 if quick else 5)
+        'aa scipy': lambda: Rotation.from_rotvec(rotvec).as_quat(),
+        'rv bound': norm_sin_cos_scale, 'rv ours': lambda: so3.rotvec_to_quat(rotvec)},
+        3 if quick else 5)
     return {
+        'rotvec_to_quat bound': {
+            'what': 'norm, sin, cos and one product, no checks, no canonical sign, no zero '
+                    'vectors', 'n': n, 'floor_ratio': t['rv bound'].best / t['aa scipy'].best,
+            'ours_ratio': t['rv ours'].best / t['aa scipy'].best},
         'quat_to_matrix bound': {
             'what': '9 strided products q_i q_j into an (n, 9) array, no normalization', 'n': n,
             'floor_ratio': t['q2m bound'].best / t['q2m scipy'].best,
@@ -451,10 +465,18 @@ def causes(library, ros, poses):
                 text += ('working in cache-sized blocks of rows (as `so3.quat_to_matrix` does) '
                          'beats even that bound, and the two timings straddle 1.0: the miss is '
                          "within this machine's noise. ")
+            elif name == 'axis_angle_to_quat':
+                rotvec = library['results'].get(('rotvec_to_quat', row['n']))
+                text += ('its tan(angle/4) formula runs in cache-sized row blocks, but the axis '
+                         'norms (validation) come from an einsum, which for 3 columns takes '
+                         'about twice as long as the matrix-vector product `np.square(v) @ ones` '
+                         'that `rotvec_to_quat` (same formula, same scipy counterpart) uses '
+                         'inside its blocks'
+                         + (f' ({rotvec["ratio"]:.2f}x scipy in this run)' if rotvec else '')
+                         + '; that product sums in another order (last-bit differences of the '
+                         'norms), so it is left to the exact-arithmetic work on axis-angle. ')
             else:
-                text += ('the fast path still makes its passes (norm, tan(angle/4) formula, '
-                         'output columns) over the whole array; running it in cache-sized '
-                         'blocks as `quat_to_matrix` does is the next step. ')
+                text += 'ours makes more passes over memory than the bound. '
             out.append(text)
         small = library['results'].get(('sample_uniform', 1))
         if small and small['ratio'] > 1.0:
