@@ -483,8 +483,23 @@ def causes(library, ros, poses):
             out.append(
                 f'`sample_uniform` at N = 1: {small["ratio"]:.2f}x (paired median '
                 f'{small["paired_ratio"]:.2f}x): both sides draw 4 normals from the same '
-                'Generator; ours then runs the general normalization and canonical-sign path on '
-                'a (1, 4) array, a few microseconds of numpy overhead: equal within the noise.')
+                'Generator; ours then normalizes them in plain floats, scipy in its Cython '
+                'loop: equal within the noise.')
+        explained = {key.split()[0] for key in floors} | {'sample_uniform'}
+        sizes = (1, library['table_sizes'][-1])
+        for (name, n), row in sorted(library['results'].items()):
+            if n in sizes and row['ratio'] > 1.0 and (name not in explained or n == 1) \
+                    and not (name == 'sample_uniform' and n == 1) \
+                    and name not in library['extra_rows']:
+                others = [library['results'][(name, m)]['ratio'] for m in library['sizes']
+                          if m != n and m >= 1_000]
+                text = (f'`{name}` at N = {n:,}: best-of-k {row["ratio"]:.2f}x, median of the '
+                        f'paired per-round ratios {row["paired_ratio"]:.2f}x')
+                if row['paired_ratio'] <= 1.0:
+                    text += ': the rounds straddle 1.0, a miss within the noise of this machine'
+                if others:
+                    text += f' (N >= 1 000 in the same run: {min(others):.2f}-{max(others):.2f}x)'
+                out.append(text + '.')
     if ros:
         from bench_ros import FLOOR, FLOOR14, FLOOR_TYPED, TARGETED
         lat = ros['latency']
