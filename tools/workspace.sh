@@ -84,15 +84,37 @@ activate_ros() {
   fi
 }
 
+# A hash of what the install is built from: the files of both packages (minus tests and caches,
+# which are not installed), this script and the ROS it builds against.
+source_hash() {
+  {
+    echo "$VENV $(native_ros && echo native || echo wheels)"
+    cd "$ROOT" && find quat_tools_interfaces quat_tools tools/workspace.sh \
+      \( -path quat_tools/test -o -name __pycache__ -o -name '.*' -o -name '*.egg-info' \) -prune \
+      -o -type f -print0 | LC_ALL=C sort -z | xargs -0 sha256sum
+  } | sha256sum | cut -d' ' -f1
+}
+
+# colcon build, only when the sources changed since the last successful build.
 build() {
   activate_ros
-  local cmake_args=(-DBUILD_TESTING=OFF)
-  native_ros || cmake_args+=("-DPython3_EXECUTABLE=$VENV/bin/python")
-  (cd "$ROOT" && unset PYTHONDONTWRITEBYTECODE && colcon --log-base "$ROOT/log" build \
-    --base-paths "$ROOT/quat_tools_interfaces" "$ROOT/quat_tools" \
-    --build-base "$ROOT/build" --install-base "$ROOT/install" \
-    --event-handlers console_stderr+ desktop_notification- status- \
-    --cmake-args "${cmake_args[@]}" >/dev/null)
+  local stamp="$ROOT/install/.quat_tools_source_hash" wanted
+  wanted=$(source_hash)
+  if [ ! -f "$ROOT/install/setup.bash" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$wanted" ]; then
+    local cmake_args=(-DBUILD_TESTING=OFF)
+    native_ros || cmake_args+=("-DPython3_EXECUTABLE=$VENV/bin/python")
+    # With the wheels, AMENT_PREFIX_PATH is the venv, which is no colcon workspace: colcon's
+    # ament prefix-path extension would only warn about it, so it is left out.
+    local blocklist=${COLCON_EXTENSION_BLOCKLIST:-}
+    native_ros || blocklist=colcon_core.prefix_path.ament${blocklist:+:$blocklist}
+    (cd "$ROOT" && unset PYTHONDONTWRITEBYTECODE && COLCON_EXTENSION_BLOCKLIST=$blocklist \
+      colcon --log-base "$ROOT/log" build \
+      --base-paths "$ROOT/quat_tools_interfaces" "$ROOT/quat_tools" \
+      --build-base "$ROOT/build" --install-base "$ROOT/install" \
+      --event-handlers console_stderr+ desktop_notification- status- \
+      --cmake-args "${cmake_args[@]}" >/dev/null)
+    echo "$wanted" > "$stamp"
+  fi
   # colcon's setup scripts read unset variables; source them without nounset.
   set +u
   # shellcheck disable=SC1091

@@ -18,21 +18,27 @@ The quat_tools node: rotation services and a latched topic of sampled orientatio
 Every service is a thin adapter: message -> numpy (:mod:`quat_tools.messages`) -> math
 (:mod:`quat_tools.so3`) -> message. :meth:`QuatToolsNode._serve` is the one place that turns a
 ``ValueError`` from validation into ``success: false`` with its message, so no handler has
-error code of its own. Conventions: quaternions ``[x, y, z, w]``, matrices row-major, radians,
-output quaternions unit with w >= 0, output angles in [0, pi].
+error code of its own; the input helpers name the request field (and element) in every
+refusal. Refusals are logged through :class:`RefusalLog` (at most one line per second, with the
+count of the ones left out). Bad start-up parameters end in one FATAL line and
+:class:`StartupError` (exit code 1 from :func:`main`). Conventions: quaternions ``[x, y, z, w]``,
+matrices row-major, radians, output quaternions unit with w >= 0, output angles in [0, pi].
 """
 
+from contextlib import contextmanager
 from dataclasses import dataclass
 import gc
 import math
 import os
 import reprlib
 import signal
+import sys
 import threading
 import time
 
 import numpy as np
 import rclpy
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -44,7 +50,8 @@ from rcl_interfaces.msg import (
 from quat_tools import messages, so3
 from quat_tools.publication import SetPublisher
 from quat_tools.services import (
-    QUATERNIONS_QOS, QUATERNIONS_TOPIC, SAMPLES_QOS, SAMPLES_TOPIC, SERVICE_TYPES)
+    QOS_OVERRIDE_CHOICES, QOS_OVERRIDES, QUATERNIONS_QOS, QUATERNIONS_TOPIC, SAMPLES_QOS,
+    SAMPLES_TOPIC, SERVICE_TYPES)
 
 SAMPLING_METHODS = ('random', 'super_fibonacci')
 MAX_SAMPLE_COUNT_LIMIT = 1_000_000
@@ -53,6 +60,11 @@ MAX_COMPACT_COUNT_LIMIT = 10_000_000
 SLOW_SET_WARNING_PERIOD = 5.0
 # Quaternions shorter than this are refused as zero: their direction is noise, not intent.
 ZERO_NORM = 1e-12
+# Refused requests are logged at most once per this many seconds (with a count of the rest).
+REFUSAL_LOG_PERIOD = 1.0
+QUATERNION_COMPONENTS = ('x', 'y', 'z', 'w')
+VECTOR_COMPONENTS = ('x', 'y', 'z')
+TYPE_NAMES = {bool: 'a boolean', int: 'an integer', float: 'a double', str: 'a string'}
 
 
 def _integer(description, low, high):
@@ -113,7 +125,7 @@ class Settings:
         """Return what is wrong with these values, or an empty list."""
         found = []
         if not self.frame_id:
-            found.append('frame_id must not be empty')
+            found.append("frame_id '' must not be empty")
         if self.sampling_method not in SAMPLING_METHODS:
             found.append(f'sampling_method {self.sampling_method!r} is not one of '
                          f'{", ".join(SAMPLING_METHODS)}')
@@ -123,27 +135,139 @@ class Settings:
         return found
 
 
+def _number(value):
+    return f'{value:g}' if isinstance(value, float) else str(value)
+
+
+def _allowed(default, descriptor):
+    """Say what a parameter accepts: its default's type and its descriptor's range."""
+    kind = TYPE_NAMES[type(default)]
+    for limits in (*descriptor.integer_range, *descriptor.floating_point_range):
+        return f'{kind} in {_number(limits.from_value)} .. {_number(limits.to_value)}'
+    return kind
+
+
+def _refused_start_up_value(name, given, default, descriptor):
+    """Describe a refused start-up value: the value, its type if wrong, what is allowed."""
+    text = f'{name} {given!r}'
+    if type(given) is not type(default):
+        text += f' ({TYPE_NAMES.get(type(given), "an array")})'
+    text += f' is not {_allowed(default, descriptor)}'
+    if isinstance(default, float) and type(given) is int:
+        text += f' (write {float(given)!r})'
+    return text
+
+
+class StartupError(Exception):
+    """The node cannot start with its parameters; the message names every bad one, on one line."""
+
+
+class RefusalLog:
+    """
+    Log refused requests at most once per ``period`` seconds without losing count of the rest.
+
+    A line ends with ``(and N more refusals in the last T s)`` when N refusals since the
+    previous line were left out. :meth:`flush` logs the latest left-out refusal once the period
+    has passed, so the tail of a burst is counted too: the lines plus their N always add up to
+    every refusal. ``on_left_out()`` is called when a refusal is left out after none were: the
+    node starts a one-period timer there that calls :meth:`flush` (no timer runs while idle).
+    """
+
+    def __init__(self, logger, period, clock=time.monotonic, on_left_out=None):
+        """Write to ``logger`` (its ``warn``) at most once per ``period`` s of ``clock()``."""
+        self._logger, self._period, self._clock = logger, period, clock
+        self._on_left_out = on_left_out
+        self._lock = threading.Lock()
+        self._last_line = -math.inf
+        self._left_out = 0
+        self._latest = None  # the latest refusal that was left out
+
+    def refused(self, text):
+        """Log ``text`` now, or count it if a line was written less than a period ago."""
+        with self._lock:
+            now = self._clock()
+            if now - self._last_line >= self._period:
+                self._write(text, self._left_out, now)
+                return
+            self._left_out += 1
+            self._latest = text
+            if self._left_out == 1 and self._on_left_out is not None:
+                self._on_left_out()
+
+    def flush(self):
+        """Log the latest left-out refusal if the period has passed; True if none is left."""
+        with self._lock:
+            now = self._clock()
+            if self._left_out and now - self._last_line >= self._period:
+                self._write(self._latest, self._left_out - 1, now)
+            return self._left_out == 0
+
+    def _write(self, text, more, now):
+        if more:
+            text += f' (and {more} more refusals in the last {now - self._last_line:.1f} s)'
+        self._logger.warn(text)
+        self._last_line, self._left_out, self._latest = now, 0, None
+
+
+def _check_finite(values, field, components=None):
+    """
+    Refuse NaN and inf in a request field, naming the first bad element and its value.
+
+    ``values`` has the field's shape: () for a number, (k,) for a message or an array field,
+    (n, k) for a list of messages; ``components`` names the k members of a message (x, y, ...).
+    """
+    values = np.asarray(values, dtype=float)
+    bad = ~np.isfinite(values)
+    if not bad.any():
+        return
+    index = tuple(int(i) for i in np.argwhere(bad)[0])
+    value = float(values[index])
+    if components is None:
+        name = field + ''.join(f'[{i}]' for i in index)
+        raise ValueError(f'`{name}` is {value!r}; give finite numbers')
+    name = field + ''.join(f'[{i}]' for i in index[:-1])
+    raise ValueError(f'`{name}` has {components[index[-1]]} = {value!r}; give finite numbers')
+
+
+@contextmanager
+def _as_fields(**fields):
+    """Let a ``so3`` ValueError name request fields instead of arguments (``R='matrix'``)."""
+    try:
+        yield
+    except ValueError as error:
+        text = str(error)
+        for argument, field in fields.items():
+            text = text.replace(f'`{argument}`', f'`{field}`')
+        raise ValueError(text) from None
+
+
 class QuatToolsNode(Node):
     """Serve rotation conversions and publish sampled orientations (see the README)."""
 
     def __init__(self, **kwargs):
         super().__init__('quat_tools', **kwargs)
-        for name, (default, descriptor) in PARAMETERS.items():
-            self.declare_parameter(name, default, descriptor)
+        problems = [problem for name, (default, descriptor) in PARAMETERS.items()
+                    if (problem := self._declare(name, default, descriptor))]
         self.settings = self._read_settings({})
-        problems = self.settings.problems()
+        problems += self.settings.problems()
+        self._samples_publisher = self._latched_publisher(
+            PoseArray, SAMPLES_TOPIC, SAMPLES_QOS, problems)
+        self._quaternions_publisher = self._latched_publisher(
+            QuaternionArray, QUATERNIONS_TOPIC, QUATERNIONS_QOS, problems)
         if problems:
-            raise ValueError('invalid parameters: ' + '; '.join(problems))
+            message = 'invalid parameters, not starting: ' + '; '.join(problems)
+            self.get_logger().fatal(message)
+            raise StartupError(message)
         self._rng = np.random.default_rng(self._seed_or_none(self.settings.seed))
         self._publish_timer = None
         self._slow_set_warned_at = -math.inf
+        self._refusal_timer = self.create_timer(
+            REFUSAL_LOG_PERIOD, self._flush_refusals, autostart=False)
+        self._refusals = RefusalLog(self.get_logger(), REFUSAL_LOG_PERIOD,
+                                    on_left_out=self._refusal_timer.reset)
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
 
-        self._samples_publisher = self.create_publisher(
-            PoseArray, '~/' + SAMPLES_TOPIC, SAMPLES_QOS)
-        self._quaternions_publisher = self.create_publisher(
-            QuaternionArray, '~/' + QUATERNIONS_TOPIC, QUATERNIONS_QOS)
         self._sets = SetPublisher(self._samples_publisher, self._quaternions_publisher,
                                   self._configured_set, self.get_logger().error)
         # The handler of service `name` is the method `_name`.
@@ -193,8 +317,42 @@ class QuatToolsNode(Node):
         return callback
 
     def _reject(self, srv_type, name, reason):
-        self.get_logger().warn(f'{name}: rejected: {reason}', throttle_duration_sec=1.0)
+        self._refusals.refused(f'{name}: rejected: {reason}')
         return srv_type.Response(success=False, message=reason)
+
+    def _flush_refusals(self):
+        if self._refusals.flush():
+            self._refusal_timer.cancel()
+
+    # ---------------------------------------------------------------- start-up
+
+    def _declare(self, name, default, descriptor):
+        """Declare a parameter; return what is wrong with its start-up value, or None."""
+        try:
+            self.declare_parameter(name, default, descriptor)
+            return None
+        except ParameterException:  # a --params-file / -p value of the wrong type or range
+            pass
+        # rclpy keeps those values in _parameter_overrides (there is no public getter). Declare
+        # the default instead, so that the other parameters are still checked.
+        given = self._parameter_overrides[name].value
+        self.declare_parameter(name, default, descriptor, ignore_override=True)
+        return _refused_start_up_value(name, given, default, descriptor)
+
+    def _latched_publisher(self, msg_type, topic, qos, problems):
+        """
+        Return a publisher of ``~/topic`` with ``qos``, overridable by parameters.
+
+        The overrides are read-only parameters ``qos_overrides.<topic>.publisher.<policy>``
+        (rclpy's QoSOverridingOptions); a bad one is added to ``problems``.
+        """
+        try:
+            return self.create_publisher(
+                msg_type, '~/' + topic, qos, qos_overriding_options=QOS_OVERRIDES)
+        except (ParameterException, RuntimeError) as error:
+            problems.append(f'qos_overrides.{self.resolve_topic_name("~/" + topic)}: {error} '
+                            f'(allowed: {QOS_OVERRIDE_CHOICES})')
+            return None
 
     # ---------------------------------------------------------------- validated inputs
 
@@ -224,11 +382,11 @@ class QuatToolsNode(Node):
                              f'of 4 (rows x, y, z, w); {len(packed) % 4} left over')
         self._check_length(array_field, len(packed) // 4, 'max_compact_count')
         return self._unit_rows(messages.quats_from_array_msg(getattr(request, array_field)),
-                               array_field, notes)
+                               array_field, notes, packed=True)
 
-    def _unit_rows(self, quats, field, notes):
+    def _unit_rows(self, quats, field, notes, packed=False):
         """Return the rows (n, 4) normalized, noting those that were not unit."""
-        unit, norm = self._normalized(quats, field)
+        unit, norm = self._normalized(quats, field, packed)
         off = np.abs(norm - 1.0) > self.settings.quaternion_norm_tolerance
         if off.any():
             notes.append(f'{np.count_nonzero(off)} of {len(quats)} `{field}` were not unit '
@@ -236,20 +394,30 @@ class QuatToolsNode(Node):
         return unit
 
     @staticmethod
-    def _normalized(quats, field):
-        """Return (unit quaternions, norms); refuse non-finite and zero (norm < ZERO_NORM) ones."""
-        try:
-            unit, norm = so3.normalize(quats, return_norm=True)
-        except ValueError as error:
-            raise ValueError(f'`{field}`: {error}') from None
-        smallest = float(np.min(norm)) if np.ndim(norm) else float(norm)
-        if smallest < ZERO_NORM:
-            where = ''
-            if np.ndim(norm):
-                where = f' at index ({int(np.flatnonzero(norm < ZERO_NORM)[0])},)'
-            raise ValueError(f'`{field}` has a zero quaternion{where}: norm {smallest:.3g} < '
-                             f'{ZERO_NORM:g}')
-        return unit, norm
+    def _normalized(quats, field, packed=False):
+        """
+        Return (unit quaternions, norms); refuse non-finite and zero (norm < ZERO_NORM) ones.
+
+        A refusal names the element: `quaternion` has x = nan, `orientations[3]` is a zero
+        quaternion; with ``packed`` (rows of a QuaternionArray) `field.xyzw[13]` is nan,
+        `field.xyzw[12:16]` is a zero quaternion.
+        """
+        values = np.asarray(quats, dtype=float)
+        if packed:  # the rows of a QuaternionArray: name the values of its flat `xyzw`
+            _check_finite(values.reshape(-1), field + '.xyzw')
+        else:
+            _check_finite(values, field, QUATERNION_COMPONENTS)
+        with np.errstate(over='ignore', under='ignore'):  # huge: not zero; tiny: zero anyway
+            zero = np.sum(values * values, axis=-1) < ZERO_NORM ** 2
+        if zero.any():
+            index = tuple(int(i) for i in np.argwhere(zero)[0])
+            if packed:
+                name = f'{field}.xyzw[{4 * index[0]}:{4 * index[0] + 4}]'
+            else:
+                name = field + ''.join(f'[{i}]' for i in index)
+            raise ValueError(f'`{name}` is a zero quaternion: norm '
+                             f'{float(np.linalg.norm(values[index])):.3g} < {ZERO_NORM:g}')
+        return so3.normalize(quats, return_norm=True)
 
     def _check_length(self, field, length, limit='max_sample_count'):
         if length == 0:
@@ -260,13 +428,12 @@ class QuatToolsNode(Node):
 
     def _matrix(self, request, response, notes):
         """Return the quaternion of a request's matrix, filling orthogonality_error."""
-        try:
+        _check_finite(request.matrix, 'matrix')
+        with _as_fields(R='matrix'):
             quat, error = so3.matrix_to_quat(
                 messages.matrix_from_msg(request.matrix),
                 tolerance=self.settings.matrix_tolerance,
                 project=request.project_to_nearest, return_error=True)
-        except ValueError as error:
-            raise ValueError(f'`matrix`: {error}') from None
         response.orthogonality_error = float(error)
         if error > self.settings.matrix_tolerance:
             notes.append(f'orthogonality error {float(error):.3g} > matrix_tolerance '
@@ -276,14 +443,17 @@ class QuatToolsNode(Node):
     @staticmethod
     def _axis_angle(request):
         axis, angle = messages.vector_from_msg(request.axis), request.angle
-        try:
-            return so3.axis_angle_to_quat(axis, angle)
-        except ValueError as error:
-            raise ValueError(f'`axis`/`angle`: {error}') from None
+        _check_finite(axis, 'axis', VECTOR_COMPONENTS)
+        _check_finite(angle, 'angle')
+        return so3.axis_angle_to_quat(axis, angle)  # its arguments are named as the fields
 
     @staticmethod
     def _axes(request):
-        return request.axes or 'sxyz'
+        axes = request.axes or 'sxyz'
+        if axes not in so3.EULER_AXES:
+            raise ValueError(f'`axes` {reprlib.repr(axes)} is unknown; use one of '
+                             f'{", ".join(so3.EULER_AXES)} (empty = sxyz)')
+        return axes
 
     # ---------------------------------------------------------------- handlers
 
@@ -325,6 +495,7 @@ class QuatToolsNode(Node):
 
     def _euler_to_quaternion(self, request, response, notes):
         angles = np.asarray(request.angles, dtype=float)
+        _check_finite(angles, 'angles')
         response.quaternion = messages.quat_to_msg(so3.euler_to_quat(angles, self._axes(request)))
 
     def _compose_orientations(self, request, response, notes):
@@ -382,7 +553,8 @@ class QuatToolsNode(Node):
                 raise ValueError(f'`max_step_angle` {max_step!r} needs {steps_needed:.3g} steps, '
                                  f'more than {limit} {getattr(self.settings, limit)}')
             self._check_count('steps', math.ceil(steps_needed) + 1, limit)
-            path = so3.interpolate(a, b, max_step=max_step)
+            with _as_fields(max_step='max_step_angle'):
+                path = so3.interpolate(a, b, max_step=max_step)
         if request.compact:
             response.orientations_array = messages.quats_to_array_msg(
                 path, self.settings.frame_id, self.get_clock().now().to_msg())
@@ -394,7 +566,9 @@ class QuatToolsNode(Node):
         weights = None
         if len(request.weights):
             weights = np.asarray(request.weights, dtype=float)
-        response.orientation = messages.quat_to_msg(so3.average(quats, weights))
+            _check_finite(weights, 'weights')
+        with _as_fields(qs='orientations'):
+            response.orientation = messages.quat_to_msg(so3.average(quats, weights))
 
     def _nearest_orientation(self, request, response, notes):
         query = self._quaternion(request.query, 'query', notes)
@@ -466,6 +640,8 @@ class QuatToolsNode(Node):
         return SetParametersResult(successful=not problems, reason='; '.join(problems))
 
     def _apply_parameters(self, parameters):
+        if not any(p.name in PARAMETERS for p in parameters):
+            return
         old = self.settings
         self.settings = self._read_settings({})
         if self.settings.seed != old.seed:
@@ -532,8 +708,8 @@ def spin_node(make_node, args=None):
     Create the node ``make_node()`` and spin it until SIGINT, SIGTERM or external shutdown.
 
     rclpy 7.1's own SIGTERM handling was seen to miss a signal now and then (the process kept
-    spinning), so the node handles the signals itself (:class:`_StopSignals`). Exit code 0
-    either way.
+    spinning), so the node handles the signals itself (:class:`_StopSignals`). Return the exit
+    code: 0 after a stop, 1 if the node raised :class:`StartupError` (it has logged why).
     """
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     signals = _StopSignals()
@@ -550,17 +726,20 @@ def spin_node(make_node, args=None):
             executor.spin_once()
     except ExternalShutdownException:
         pass
+    except StartupError:
+        return 1
     finally:
         executor.shutdown()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+    return 0
 
 
 def main(args=None):
-    """Run the quat_tools node (``ros2 run quat_tools quat_tools_node``)."""
-    spin_node(QuatToolsNode, args)
+    """Run the quat_tools node (``ros2 run quat_tools quat_tools_node``); return the exit code."""
+    return spin_node(QuatToolsNode, args)
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

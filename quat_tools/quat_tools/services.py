@@ -14,7 +14,8 @@
 
 
 """
-The node's ROS interface in one place: service names and types, the topics and their QoS.
+The node's ROS interface in one place: service names and types, the topics, their QoS and
+overrides.
 
 Used by the node (:mod:`quat_tools.node`) and by clients (:mod:`quat_tools.client`), so the two
 can never disagree. Names are private to the node: ``~/quaternion_to_matrix`` is
@@ -22,7 +23,9 @@ can never disagree. Names are private to the node: ``~/quaternion_to_matrix`` is
 """
 
 from quat_tools_interfaces import srv
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import (
+    DurabilityPolicy, HistoryPolicy, QoSPolicyKind, QoSProfile, ReliabilityPolicy)
+from rclpy.qos_overriding_options import QoSOverridingOptions
 
 NODE_NAME = 'quat_tools'
 
@@ -60,3 +63,13 @@ SAMPLES_QOS = QoSProfile(
 # The same sets in compact form (quat_tools_interfaces/QuaternionArray), with the same QoS.
 QUATERNIONS_TOPIC = 'sampled_quaternions'
 QUATERNIONS_QOS = SAMPLES_QOS
+
+# Every published topic's QoS can be overridden per deployment with read-only parameters
+# qos_overrides.<full topic name>.publisher.{history,depth,reliability,durability} (the rclpy
+# way); the defaults are the QoS above.
+QOS_OVERRIDES = QoSOverridingOptions(policy_kinds=(
+    QoSPolicyKind.HISTORY, QoSPolicyKind.DEPTH, QoSPolicyKind.RELIABILITY,
+    QoSPolicyKind.DURABILITY))
+QOS_OVERRIDE_CHOICES = ('reliability reliable, best_effort or system_default; durability '
+                        'transient_local, volatile or system_default; history keep_last, '
+                        'keep_all or system_default; depth an integer')
