@@ -13,13 +13,15 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-# One entry point for setting up, building, running and testing the workspace.
+# One entry point for setting up, building, running and testing the workspace. Every command
+# first builds, but only when the sources changed since the last build (a hash in install/).
 #
-#   tools/workspace.sh run    build (once) and start the node with the default config
+#   tools/workspace.sh run    start the node with the default config
 #   tools/workspace.sh cli    call a service / read the topic of a running node (quat_tools_cli)
-#   tools/workspace.sh test   build (once) and run every test; pytest's summary line comes last
-#   tools/workspace.sh bench  build (once) and run the benchmarks in bench/
-#   tools/workspace.sh soak   build (once) and run the long reliability run (not in CI)
+#   tools/workspace.sh test   run every test, or the test files given; pytest's summary line last
+#   tools/workspace.sh bench  run the benchmarks in bench/
+#   tools/workspace.sh soak   run the long reliability run (not in CI)
+#   tools/workspace.sh build  only build
 #
 # ROS comes from a sourced /opt/ros/jazzy when there is one ("native" mode); otherwise from the
 # pinned Jazzy wheels in a venv at .venv (created on first use, refreshed when requirements/ change).
@@ -148,7 +150,12 @@ case "$cmd" in
     pick_test_domain
     log "running tests with ROS_DOMAIN_ID=$ROS_DOMAIN_ID"
     cd "$ROOT"
-    exec python -m pytest quat_tools/test "$@"
+    # Every test, unless the arguments name test files or directories (or test ids).
+    tests=(quat_tools/test)
+    for arg in "$@"; do
+      if [ -e "${arg%%::*}" ]; then tests=(); fi
+    done
+    exec python -m pytest "${tests[@]}" "$@"
     ;;
   bench)
     build

@@ -16,32 +16,51 @@
 Start the quat_tools node with the installed default parameters.
 
 ros2 launch quat_tools quat_tools.launch.py [params_file:=/path/to/params.yaml] [namespace:=ns]
+
+The node is required: when it exits, the launch shuts down, and when it exits with an error
+(e.g. exit code 1 after its [FATAL] line about bad parameters) ``ros2 launch`` exits non-zero.
 """
 
 import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
+from launch.actions import DeclareLaunchArgument, RegisterEventHandler, Shutdown
+from launch.event_handlers import OnProcessExit
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
+
+
+def end_launch(event, context):
+    """
+    Shut the launch down when the node exits; fail it when the node failed.
+
+    ``Shutdown`` alone leaves ``ros2 launch`` with exit code 0; an exception raised by an event
+    handler makes the launch service log it, shut down and return 1.
+    """
+    if event.returncode != 0:
+        raise RuntimeError(f'{event.process_name} exited with code {event.returncode}; '
+                           'its log above says why')
+    return [Shutdown(reason=f'{event.process_name} exited')]
 
 
 def generate_launch_description():
     default_params = os.path.join(
         get_package_share_directory('quat_tools'), 'config', 'quat_tools.yaml')
+    node = Node(
+        package='quat_tools',
+        executable='quat_tools_node',
+        name='quat_tools',
+        namespace=LaunchConfiguration('namespace'),
+        parameters=[LaunchConfiguration('params_file')],
+        output='screen',
+    )
     return LaunchDescription([
         DeclareLaunchArgument(
             'params_file', default_value=default_params,
             description='YAML file with the quat_tools parameters'),
         DeclareLaunchArgument(
             'namespace', default_value='', description='Namespace of the node'),
-        Node(
-            package='quat_tools',
-            executable='quat_tools_node',
-            name='quat_tools',
-            namespace=LaunchConfiguration('namespace'),
-            parameters=[LaunchConfiguration('params_file')],
-            output='screen',
-        ),
+        node,
+        RegisterEventHandler(OnProcessExit(target_action=node, on_exit=end_launch)),
     ])

@@ -18,8 +18,11 @@ Inputs and independent answers for the node tests: scipy and transforms3d, never
 Quaternions are [x, y, z, w] as in scipy and geometry_msgs; transforms3d uses [w, x, y, z].
 """
 
+import re
+
 from geometry_msgs.msg import Quaternion, Vector3
 import numpy as np
+from quat_tools.services import SERVICE_TYPES
 from scipy.spatial.transform import Rotation
 
 ALL_TF_AXES = [
@@ -90,9 +93,23 @@ def rotation_angle(q):
     return Rotation.from_quat(q).magnitude()
 
 
-def assert_refused(response, words):
-    """Check a bad request's answer: success false, a message with every word, no crash."""
+def assert_refused(response, words, service):
+    """
+    Check a bad request's answer: success false, a message with every word, no crash.
+
+    Every name in backticks must be a field of the ``service`` request (with an index for list
+    and array elements, e.g. `orientations[1]`), named once: never an argument name of the
+    library behind it (`q`, `R`, `qs`) and never two names for one field.
+    """
     assert not response.success
     for word in words:
         assert word.lower() in response.message.lower(), (word, response.message)
     assert 'internal error' not in response.message
+    fields = SERVICE_TYPES[service].Request.get_fields_and_field_types()
+    named = re.findall(r'`([^`]*)`', response.message)
+    assert named, ('no field named', response.message)
+    bases = [re.fullmatch(r'([a-z_]+)(?:\[\d+\])*', name) for name in named]
+    assert all(bases), ('not a field name', named, response.message)
+    bases = [base.group(1) for base in bases]
+    assert set(bases) <= set(fields), (bases, sorted(fields), response.message)
+    assert len(bases) == len(set(bases)), ('a field named twice', response.message)

@@ -120,7 +120,8 @@ BAD_PLANNING_REQUESTS = [
     ('interpolate_orientations', dict(a=GOOD, b=GOOD, max_step_angle=math.nan), ['nan']),
     ('interpolate_orientations', dict(a=GOOD, b=GOOD, max_step_angle=math.inf), ['inf']),
     ('interpolate_orientations', dict(a=GOOD, b=GOOD, steps=3, max_step_angle=0.1), ['not both']),
-    ('interpolate_orientations', dict(a=GOOD, b=Quaternion(w=math.nan), steps=3), ['`b`']),
+    ('interpolate_orientations', dict(a=GOOD, b=Quaternion(w=math.nan), steps=3),
+     ['`b`', 'w = nan', 'finite']),
     ('interpolate_orientations', dict(a=GOOD, b=Quaternion(w=-1.0, x=1.0), max_step_angle=1e-9),
      ['max_sample_count']),
     ('average_orientations', dict(orientations=[]), ['empty']),
@@ -129,17 +130,22 @@ BAD_PLANNING_REQUESTS = [
     ('average_orientations', dict(orientations=[GOOD, GOOD], weights=[1.0, -1.0]),
      ['weights', '>= 0', '-1']),
     ('average_orientations', dict(orientations=[GOOD, GOOD], weights=[0.0, 0.0]), ['zero']),
-    ('average_orientations', dict(orientations=[GOOD], weights=[math.nan]), ['finite']),
-    ('average_orientations', dict(orientations=[Quaternion(x=math.inf)]), ['finite']),
+    ('average_orientations', dict(orientations=[GOOD], weights=[math.nan]),
+     ['`weights[0]`', 'nan', 'finite']),
+    ('average_orientations', dict(orientations=[Quaternion(x=math.inf)]),
+     ['`orientations[0]`', 'x = inf', 'finite']),
     ('nearest_orientation', dict(query=GOOD, candidates=[]), ['candidates', 'empty']),
-    ('nearest_orientation', dict(query=Quaternion(w=0.0), candidates=[GOOD]), ['query', 'zero']),
+    ('nearest_orientation', dict(query=Quaternion(w=0.0), candidates=[GOOD]),
+     ['`query`', 'zero']),
     ('nearest_orientation', dict(query=GOOD, candidates=[GOOD, Quaternion(y=math.nan)]),
-     ['candidates', 'finite']),
+     ['`candidates[1]`', 'y = nan', 'finite']),
+    ('nearest_orientation', dict(query=GOOD, candidates=[GOOD, GOOD, Quaternion(w=0.0)]),
+     ['`candidates[2]`', 'zero']),
 ]
 
 
 @pytest.mark.parametrize('service,fields,words', BAD_PLANNING_REQUESTS,
                          ids=[f'{s}-{i}' for i, (s, _, _) in enumerate(BAD_PLANNING_REQUESTS)])
 def test_bad_planning_request_is_refused(caller, service, fields, words):
-    assert_refused(caller.call(service, **fields), words)
+    assert_refused(caller.call(service, **fields), words, service)
     assert caller.call('average_orientations', orientations=[GOOD]).success
