@@ -15,12 +15,12 @@
 """
 Bad start-up parameters end the node cleanly, and the launch file makes that failure visible.
 
-The installed node executable is run with a bad params file (as by ``ros2 run ... --params-file
-bad.yaml``; only that file: after the default file, rcl was seen to drop a later value of another
-type and the node started with the first value): exit code 1, one FATAL line naming each bad parameter, its value and what is allowed, no
-traceback. The pip wheels hold no ``launch`` / ``launch_ros``, so the launch file is loaded with
-stand-ins of the few classes it uses (same names and arguments as in Jazzy) and its exit handler
-is called the way the launch service calls it.
+The installed node executable is run with a bad params file, as by ``ros2 run ... --params-file
+bad.yaml``: exit code 1, one FATAL line naming each bad parameter, its value and what is allowed,
+no traceback. (Only that file: after the default file, rcl was seen to drop a later value of
+another type, and the node started with the first value.) The pip wheels hold no ``launch`` /
+``launch_ros``, so the launch file is loaded with stand-ins of the few classes it uses (same names
+and arguments as in Jazzy) and its exit handler is called the way the launch service calls it.
 """
 
 import importlib.util
