@@ -19,7 +19,7 @@ The pip-wheel ROS install has no ``ros2`` command; this stands in for the two us
 needs, with the same YAML request syntax as ``ros2 service call``::
 
     quat_tools_cli call quaternion_to_euler '{quaternion: {z: 0.3826834, w: 0.9238795}}'
-    quat_tools_cli echo
+    quat_tools_cli echo [--qos-reliability best_effort] [--qos-durability volatile]
 """
 
 import argparse
@@ -30,6 +30,7 @@ import time
 
 from geometry_msgs.msg import PoseArray
 import rclpy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 import yaml
 
 from quat_tools.client import ServiceCaller
@@ -95,7 +96,11 @@ def echo(node, args):
     """Wait for the latched PoseArray and print a summary of it; 0 if one arrived."""
     received = []
     topic = f'{args.server}/{SAMPLES_TOPIC}'
-    node.create_subscription(PoseArray, topic, received.append, SAMPLES_QOS)
+    qos = QoSProfile(
+        history=SAMPLES_QOS.history, depth=SAMPLES_QOS.depth,
+        reliability=ReliabilityPolicy[args.qos_reliability.upper()],
+        durability=DurabilityPolicy[args.qos_durability.upper()])
+    node.create_subscription(PoseArray, topic, received.append, qos)
     deadline = time.monotonic() + args.timeout
     while not received and time.monotonic() < deadline:
         rclpy.spin_once(node, timeout_sec=0.1)
@@ -123,6 +128,11 @@ def main(argv=None):
                              help="request as YAML, e.g. '{quaternion: {w: 1.0}}'")
     echo_parser = commands.add_parser('echo', help='print the latched sampled orientations')
     echo_parser.add_argument('--show', type=int, default=3, help='orientations to print')
+    # As in `ros2 topic echo`; a node whose topic QoS is overridden weaker needs these.
+    echo_parser.add_argument('--qos-reliability', choices=['reliable', 'best_effort'],
+                             default='reliable', help='reliability of the subscription')
+    echo_parser.add_argument('--qos-durability', choices=['transient_local', 'volatile'],
+                             default='transient_local', help='durability of the subscription')
     args = parser.parse_args(argv)
 
     rclpy.init()

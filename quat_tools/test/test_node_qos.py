@@ -17,14 +17,18 @@ The topic's QoS is overridden by ``qos_overrides.<topic>.publisher.<policy>`` pa
 
 Each test starts a node with a params file of overrides and checks what a subscriber sees:
 the QoS the node offers on the graph, which subscribers match, and how many latched sets a late
-subscriber gets (the override's depth). Defaults are checked by test_node_topic_and_parameters.
+subscriber gets (the override's depth), and that ``quat_tools_cli echo`` reads the topic with the
+matching QoS options. Defaults are checked by test_node_topic_and_parameters.
 """
 
 import os
+from pathlib import Path
+import subprocess
 import time
 
+from ament_index_python.packages import get_package_prefix
 from geometry_msgs.msg import PoseArray
-from node_harness import NodeProcess
+from node_harness import NodeProcess, ros_child_env
 import pytest
 from quat_tools.client import ServiceCaller
 from quat_tools.services import SAMPLES_QOS
@@ -100,6 +104,27 @@ def test_best_effort_volatile_override(overridden_node):
     spin_for(caller, 2.0, until=lambda: len(best_effort) >= 3)
     assert [len(m.poses) for m in best_effort] == [3, 4, 5]
     assert latched == []
+
+
+def test_cli_echo_with_the_overridden_qos(overridden_node):
+    caller, topic = overridden_node(
+        'qos_cli', dict(reliability='best_effort', durability='volatile'))
+    cli = str(Path(get_package_prefix('quat_tools')) / 'lib' / 'quat_tools' / 'quat_tools_cli')
+    echo = subprocess.Popen(
+        [cli, '--server', '/qos_cli', '--timeout', '20', 'echo', '--qos-reliability',
+         'best_effort', '--qos-durability', 'volatile'],
+        env=ros_child_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 20.0
+        while echo.poll() is None and time.monotonic() < deadline:  # volatile: publish again
+            assert caller.call('sample_orientations', count=7, publish=True).success
+            time.sleep(0.2)
+        out, err = echo.communicate(timeout=10.0)
+    finally:
+        echo.kill()
+    assert echo.returncode == 0, (out, err)
+    shown = yaml.safe_load(out)
+    assert shown['topic'] == topic and shown['count'] == 7
 
 
 def test_depth_override_latches_more_sets(overridden_node):
