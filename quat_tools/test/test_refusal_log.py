@@ -63,17 +63,25 @@ def test_refusal_log_counts_what_it_leaves_out():
 def test_refusal_log_flush_reports_the_tail_of_a_burst():
     now = [0.0]
     lines = Lines()
-    log = RefusalLog(lines, 1.0, clock=lambda: now[0])
+    wake_ups = []
+    log = RefusalLog(lines, 1.0, clock=lambda: now[0], on_left_out=lambda: wake_ups.append(now[0]))
     for i in range(10):
         log.refused(f'x: rejected: {i}')
         now[0] += 0.05
+    assert wake_ups == [0.05]  # once, at the first left-out refusal: the node starts its timer
+    now[0] = 0.9
+    assert log.flush() is False  # too early: still one left out, the timer keeps running
     now[0] = 1.2
-    log.flush()  # the latest left-out one, and the 8 others
+    assert log.flush() is True  # the latest left-out one, and the 8 others
     assert lines.lines == ['x: rejected: 0',
                            'x: rejected: 9 (and 8 more refusals in the last 1.2 s)']
-    now[0] = 5.0
-    log.flush()
-    assert len(lines.lines) == 2
+    now[0] = 1.5
+    log.refused('y: rejected: again')  # within the period of that line: left out, wake again
+    assert wake_ups == [0.05, 1.5]
+    now[0] = 2.5
+    assert log.flush() is True
+    assert lines.lines[-1] == 'y: rejected: again'
+    assert log.flush() is True and len(lines.lines) == 3
 
 
 def refusals_in(output):
