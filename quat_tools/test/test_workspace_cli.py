@@ -17,10 +17,11 @@
 
 The build is forced once (the source hash in install/ is removed; the sources are the same, so
 the install is rebuilt identical). Then ``tools/workspace.sh cli call`` against a running node
-must not build again: it answers within 1.5 s (the best of three, against a loaded machine), and
-prints no warning either.
+must not build again: it answers within 1.5 s (the best of up to five calls: a fresh process
+waits for DDS discovery, 0-2 s on a loaded machine), and prints no warning either.
 """
 
+import math
 from pathlib import Path
 import subprocess
 import time
@@ -63,7 +64,7 @@ def test_cli_call_after_a_build_is_fast_and_quiet():
                                       'call', 'quaternion_to_matrix', request)
         assert code == 0, (out, err, node.output())
         seconds = []
-        for _ in range(3):
+        while len(seconds) < 5 and min(seconds, default=math.inf) > CLI_CALL_TARGET_S:
             code, out, err, elapsed = workspace('cli', '--server', '/' + name, 'call',
                                                 'quaternion_to_matrix', request)
             assert code == 0, (out, err)
