@@ -98,8 +98,9 @@ def assert_refused(response, words, service):
     Check a bad request's answer: success false, a message with every word, no crash.
 
     Every name in backticks must be a field of the ``service`` request (with an index for list
-    and array elements, e.g. `orientations[1]`), named once: never an argument name of the
-    library behind it (`q`, `R`, `qs`) and never two names for one field.
+    and array elements, a member, e.g. `orientations[1]`, `candidates_array.xyzw[4:8]`), named
+    once: never an argument name of the library behind it (`q`, `R`, `qs`) and never two names
+    for one field.
     """
     assert not response.success
     for word in words:
@@ -108,7 +109,7 @@ def assert_refused(response, words, service):
     fields = SERVICE_TYPES[service].Request.get_fields_and_field_types()
     named = re.findall(r'`([^`]*)`', response.message)
     assert named, ('no field named', response.message)
-    bases = [re.fullmatch(r'([a-z_]+)(?:\[\d+\])*', name) for name in named]
+    bases = [re.fullmatch(r'([a-z_]+)(?:\[\d+(?::\d+)?\]|\.[a-z_]+)*', name) for name in named]
     assert all(bases), ('not a field name', named, response.message)
     bases = [base.group(1) for base in bases]
     assert set(bases) <= set(fields), (bases, sorted(fields), response.message)

@@ -669,8 +669,11 @@ def _bad_list_case(rng, kind, service, name, fields):
         index = int(rng.integers(n))
         rows[index] = from_msg(bad)
         array_field = COMPACT_FIELDS[service][1]
-        return Case(service, {**fields, array_field: packed(rows)}, kind,
-                    words=[array_field, 'index', str(index)] + words)
+        if kind == 'zero_norm':  # the row's values in the flat xyzw
+            where = f'`{array_field}.xyzw[{4 * index}:{4 * index + 4}]`'
+        else:
+            where = f'`{array_field}.xyzw[{int(np.flatnonzero(~np.isfinite(rows))[0])}]`'
+        return Case(service, {**fields, array_field: packed(rows)}, kind, words=[where] + words)
     if kind == 'empty_list':
         return Case(service, {**fields, name: []}, kind, words=[name, 'empty'])
     if kind == 'oversized_list':

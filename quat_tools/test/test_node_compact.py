@@ -191,7 +191,7 @@ def test_interpolate_compact_equals_the_list_answer(caller):
         assert compact.orientations_array.header.frame_id == 'map'
     # beyond max_sample_count in list form, fine in compact form
     assert_refused(caller.call('interpolate_orientations', a=a, b=b, steps=150_000),
-                   ['steps', 'max_sample_count'])
+                   ['steps', 'max_sample_count'], 'interpolate_orientations')
     path = caller.call_array('interpolate_orientations', a=a, b=b, steps=150_000)
     assert path.shape == (150_001, 4)
     np.testing.assert_allclose(Rotation.from_quat(path[-1]).as_rotvec(), [0, 0, 3.0], atol=1e-12)
@@ -211,14 +211,16 @@ BAD_COMPACT = [
         xyzw=array.array('d', [1.0]))), ['orientations_array', '1', 'multiple of 4']),
     ('compose_orientations', dict(orientations_array=packed(
         [[0, 0, 0, 1.0], [0, 0, 0, 1.0], [0, NAN, 0, 1.0]])),
-     ['orientations_array', 'finite', '(2, 1)']),
+     ['`orientations_array.xyzw[9]`', 'nan', 'finite']),
     ('average_orientations', dict(orientations_array=packed(
-        [[0, 0, 0, 1.0], [INF, 0, 0, 1.0]])), ['orientations_array', 'finite', '(1, 0)']),
+        [[0, 0, 0, 1.0], [INF, 0, 0, 1.0]])),
+     ['`orientations_array.xyzw[4]`', 'inf', 'finite']),
     ('nearest_orientation', dict(query=GOOD, candidates_array=packed(
         [[0, 0, 0, 1.0], [0, 0, 0, 1.0], [0, 0, 0, 1.0], [0, 0, 0, 0.0]])),
-     ['candidates_array', 'zero', 'index (3,)']),
+     ['`candidates_array.xyzw[12:16]`', 'zero']),
     ('nearest_orientation', dict(query=GOOD, candidates_array=packed(
-        [[0, 0, 0, 1.0], [1e-13, 0, 0, 0.0]])), ['candidates_array', 'zero', 'index (1,)']),
+        [[0, 0, 0, 1.0], [1e-13, 0, 0, 0.0]])),
+     ['`candidates_array.xyzw[4:8]`', 'zero', '1e-13']),
     ('sample_orientations', dict(count=1_000_001, compact=True),
      ['count', 'max_compact_count', '1000000']),
     ('interpolate_orientations', dict(a=GOOD, b=Quaternion(x=1.0, w=0.0), max_step_angle=1e-7,
@@ -229,7 +231,7 @@ BAD_COMPACT = [
 @pytest.mark.parametrize('service,fields,words', BAD_COMPACT,
                          ids=[f'{s}-{i}' for i, (s, _, _) in enumerate(BAD_COMPACT)])
 def test_bad_compact_request_is_refused(caller, service, fields, words):
-    assert_refused(caller.call(service, **fields), words)
+    assert_refused(caller.call(service, **fields), words, service)
     assert caller.call('nearest_orientation', query=GOOD, candidates_array=packed(
         [[0, 0, 0, 1.0]])).success
 
@@ -256,14 +258,14 @@ def test_max_compact_count_limits_compact_requests_and_responses(caller):
     try:
         assert caller.call('sample_orientations', count=1000, compact=True).success
         assert_refused(caller.call('sample_orientations', count=1001, compact=True),
-                       ['count', 'max_compact_count 1000', '1001'])
+                       ['count', 'max_compact_count 1000', '1001'], 'sample_orientations')
         quats = random_quaternions(1001, seed=1)
         for service, field, extra in (('nearest_orientation', 'candidates_array',
                                        dict(query=GOOD)),
                                       ('compose_orientations', 'orientations_array', {}),
                                       ('average_orientations', 'orientations_array', {})):
             assert_refused(caller.call(service, **extra, **{field: packed(quats)}),
-                           [field, '1001', 'max_compact_count'])
+                           [field, '1001', 'max_compact_count'], service)
             assert caller.call(service, **extra, **{field: packed(quats[:1000])}).success
         # the list form keeps max_sample_count (100 000), not max_compact_count
         assert caller.call('sample_orientations', count=5000).success
