@@ -14,8 +14,7 @@
 
 
 """
-The node's ROS interface in one place: service names and types, the topics, their QoS and
-overrides.
+The node's ROS interface in one place: services, topics, their QoS and its overrides.
 
 Used by the node (:mod:`quat_tools.node`) and by clients (:mod:`quat_tools.client`), so the two
 can never disagree. Names are private to the node: ``~/quaternion_to_matrix`` is
