@@ -894,8 +894,10 @@ def corner_cases():
                 bad_rows = rows.copy()
                 bad_rows[index] = [value, value, value, value] if kind == 'zero_norm' else \
                     [0.1, value, 0.2, 0.9]
-                add(service, {**extra, array_field: packed(bad_rows)}, kind, array_field,
-                    'zero' if kind == 'zero_norm' else 'finite', 'index', str(index))
+                where = (f'`{array_field}.xyzw[{4 * index}:{4 * index + 4}]`'
+                         if kind == 'zero_norm' else f'`{array_field}.xyzw[{4 * index + 1}]`')
+                add(service, {**extra, array_field: packed(bad_rows)}, kind, where,
+                    'zero' if kind == 'zero_norm' else 'finite')
         for length in (1, 2, 3, 5, 13, 10 ** 7 + 1):
             values = oversized_compact(length) if length > 100 else QuaternionArray(
                 xyzw=array.array('d', [0.5] * length))

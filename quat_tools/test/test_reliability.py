@@ -307,7 +307,7 @@ def test_fuzz_bad_requests_interleaved_with_good(node_process, caller, scale):
             latencies.append(seconds)
             verdict = rw.judge(case, response)
             if rw.is_failure(verdict):
-                fields = {k: (v if len(repr(v)) < 200 else f'<{len(v)} items>')
+                fields = {k: (v if len(repr(v)) < 200 else f'<{len(repr(v))} characters>')
                           for k, v in case.fields.items()}
                 failures.append(f'{case.service} [{case.kind}] {fields}: {verdict}')
             if case.kind == 'good':
