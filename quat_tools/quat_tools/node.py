@@ -31,6 +31,7 @@ import gc
 import math
 import os
 import reprlib
+import select
 import signal
 import sys
 import threading
@@ -656,16 +657,20 @@ class QuatToolsNode(Node):
 
 class _StopSignals:
     """
-    SIGINT and SIGTERM as a stop flag plus a wake-up of the executor, without polling.
+    SIGINT and SIGTERM as a stop flag plus a wake-up of the executor, without a timer per wait.
 
     Python runs signal handlers only in the main thread and only between bytecodes, so a main
     thread blocked in ``rcl_wait`` would not see a signal before the next request. Instead the
     interpreter's C-level handler writes each signal to a pipe (``signal.set_wakeup_fd``); a
-    watcher thread blocked on that pipe sets the flag and triggers a guard condition of the
-    node, which wakes the executor at once. The spin loop then blocks without a timeout:
-    ``spin_once(timeout_sec)`` creates a fresh rcl timer on every call (about 10 us per
-    wake-up, measured here).
+    watcher thread waiting on that pipe sets the flag and triggers a guard condition of the
+    node, which wakes the executor at once. The spin loop then calls ``spin_once()`` without a
+    timeout: ``spin_once(timeout_sec)`` creates a fresh rcl timer on every call (about 10 us
+    per wake-up, measured here). The watcher also triggers the guard condition every
+    ``KEEPALIVE_PERIOD`` s, so no wait lasts longer than that, whatever rclpy does (the bound
+    the earlier polling loop gave).
     """
+
+    KEEPALIVE_PERIOD = 0.1
 
     SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -684,9 +689,12 @@ class _StopSignals:
 
     def _watch(self):
         while True:
-            data = os.read(self._read_fd, 64)
-            if not data or any(byte in self.SIGNALS for byte in data):
-                break
+            readable, _, _ = select.select([self._read_fd], [], [], self.KEEPALIVE_PERIOD)
+            if readable:
+                data = os.read(self._read_fd, 64)
+                if not data or any(byte in self.SIGNALS for byte in data):
+                    break
+            self._wake()
         self.stop.set()
         self._wake()
 

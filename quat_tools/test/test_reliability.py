@@ -436,8 +436,13 @@ def test_killed_client_leaves_node_serving(node_process, caller):
             time.sleep(delay)
             w.process.kill()
             w.process.wait(5.0)
+        # The node still answers the dead client's queued requests first (100 000 poses
+        # each, to a reader DDS drops only at its lease expiry): the first call goes to the
+        # flooded service itself, with time for that, so that the recovery is what it measures.
         start = time.monotonic()
-        first = checked_calls(caller, rng, 1, timeout=20.0)
+        response, seconds = timed_call(caller, 'sample_orientations', 30.0, count=10, seed=1)
+        assert response.success and len(response.poses.poses) == 10, response.message
+        first = [seconds]
         recovered = time.monotonic() - start
         latencies = checked_calls(caller, rng, 100)
         assert node_process.alive(), node_process.output()[-3000:]
