@@ -217,6 +217,8 @@ def _check_finite(values, field, components=None):
     ``values`` has the field's shape: () for a number, (k,) for a message or an array field,
     (n, k) for a list of messages; ``components`` names the k members of a message (x, y, ...).
     """
+    if type(values) is float and math.isfinite(values):
+        return
     values = np.asarray(values, dtype=float)
     bad = ~np.isfinite(values)
     if not bad.any():
@@ -403,6 +405,13 @@ class QuatToolsNode(Node):
         quaternion; with ``packed`` (rows of a QuaternionArray) `field.xyzw[13]` is nan,
         `field.xyzw[12:16]` is a zero quaternion.
         """
+        if type(quats) is tuple:
+            # One message's (x, y, z, w): finite and not zero (a finite sum of squares of at
+            # least ZERO_NORM^2, NaN fails it) is the common case, checked without arrays.
+            # Anything else gets the checks below and their messages.
+            norm2 = sum(v * v for v in quats)
+            if ZERO_NORM ** 2 <= norm2 < math.inf:
+                return so3.normalize(quats, return_norm=True)
         values = np.asarray(quats, dtype=float)
         if packed:  # the rows of a QuaternionArray: name the values of its flat `xyzw`
             _check_finite(values.reshape(-1), field + '.xyzw')
