@@ -15,14 +15,17 @@
 """
 Inputs and independent answers for the node tests: scipy and transforms3d, never quat_tools.
 
+Also the test side of a topic: :class:`Collector` gathers what a node publishes.
+
 Quaternions are [x, y, z, w] as in scipy and geometry_msgs; transforms3d uses [w, x, y, z].
 """
 
 import re
+import time
 
 from geometry_msgs.msg import Quaternion, Vector3
 import numpy as np
-from quat_tools.services import SERVICE_TYPES
+from quat_tools.services import SAMPLES_QOS, SERVICE_TYPES
 from scipy.spatial.transform import Rotation
 
 ALL_TF_AXES = [
@@ -114,3 +117,24 @@ def assert_refused(response, words, service):
     bases = [base.group(1) for base in bases]
     assert set(bases) <= set(fields), (bases, sorted(fields), response.message)
     assert len(bases) == len(set(bases)), ('a field named twice', response.message)
+
+
+class Collector:
+    """Collect the messages of a (latched) topic, optionally as raw bytes."""
+
+    def __init__(self, caller, msg_type, topic, raw=False):
+        """Subscribe with the topics' latched QoS on the node of ``caller`` (a ServiceCaller)."""
+        self.messages, self.caller = [], caller
+        self.subscription = caller.node.create_subscription(
+            msg_type, topic, self.messages.append, SAMPLES_QOS, raw=raw)
+
+    def wait_for(self, count, timeout=15.0):
+        """Spin until ``count`` messages arrived or ``timeout`` passed; return the messages."""
+        deadline = time.monotonic() + timeout
+        while len(self.messages) < count and time.monotonic() < deadline:
+            self.caller.executor.spin_once(timeout_sec=0.05)
+        return self.messages
+
+    def close(self):
+        """Destroy the subscription."""
+        self.caller.node.destroy_subscription(self.subscription)

@@ -26,7 +26,7 @@ import time
 
 from geometry_msgs.msg import PoseArray, Quaternion
 import numpy as np
-from oracle import assert_refused, from_msg, random_quaternions, to_msg
+from oracle import assert_refused, Collector, from_msg, random_quaternions, to_msg
 import pytest
 from quat_tools import messages
 from quat_tools.services import QUATERNIONS_QOS, SAMPLES_QOS, SERVICE_TYPES
@@ -44,24 +44,6 @@ def packed(quats):
 
 def pose_quats(pose_array):
     return np.array([from_msg(p.orientation) for p in pose_array.poses]).reshape(-1, 4)
-
-
-class Collector:
-    """Collect the messages of a latched topic (optionally raw bytes)."""
-
-    def __init__(self, caller, msg_type, topic, raw=False):
-        self.messages, self.caller = [], caller
-        self.subscription = caller.node.create_subscription(
-            msg_type, topic, self.messages.append, SAMPLES_QOS, raw=raw)
-
-    def wait_for(self, count, timeout=15.0):
-        deadline = time.monotonic() + timeout
-        while len(self.messages) < count and time.monotonic() < deadline:
-            self.caller.executor.spin_once(timeout_sec=0.05)
-        return self.messages
-
-    def close(self):
-        self.caller.node.destroy_subscription(self.subscription)
 
 
 SAMPLE_REQUESTS = [

@@ -20,32 +20,12 @@ import time
 from geometry_msgs.msg import PoseArray, Quaternion
 from node_harness import NodeProcess
 import numpy as np
-from oracle import assert_canonical_unit, from_msg
+from oracle import assert_canonical_unit, Collector, from_msg
 import pytest
 from quat_tools.client import ServiceCaller
-from quat_tools.services import SAMPLES_QOS
 import rclpy
 from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.parameter import Parameter, parameter_value_to_python
-
-
-class Received:
-    """Collect the PoseArrays published on a topic."""
-
-    def __init__(self, caller, topic):
-        self.messages = []
-        self.caller = caller
-        self.subscription = caller.node.create_subscription(
-            PoseArray, topic, self.messages.append, SAMPLES_QOS)
-
-    def wait_for(self, count, timeout=10.0):
-        deadline = time.monotonic() + timeout
-        while len(self.messages) < count and time.monotonic() < deadline:
-            self.caller.executor.spin_once(timeout_sec=0.05)
-        return self.messages
-
-    def close(self):
-        self.caller.node.destroy_subscription(self.subscription)
 
 
 def quats_of(pose_array):
@@ -54,7 +34,7 @@ def quats_of(pose_array):
 
 def test_late_subscriber_gets_the_latched_start_up_set(caller):
     time.sleep(0.5)  # subscribe well after the node published
-    received = Received(caller, '/quat_tools/sampled_orientations')
+    received = Collector(caller, PoseArray, '/quat_tools/sampled_orientations')
     try:
         messages = received.wait_for(1)
     finally:
@@ -68,7 +48,7 @@ def test_late_subscriber_gets_the_latched_start_up_set(caller):
 
 
 def test_sample_with_publish_reaches_subscribers(caller):
-    received = Received(caller, '/quat_tools/sampled_orientations')
+    received = Collector(caller, PoseArray, '/quat_tools/sampled_orientations')
     try:
         received.wait_for(1)  # the latched one first
         response = caller.call('sample_orientations', count=7, seed=5, publish=True)
@@ -164,7 +144,7 @@ def test_good_parameters_take_effect_without_restart(caller, parameters):
 def test_periodic_publication_from_the_seeded_stream(caller, parameters):
     assert parameters.set('sample_count', 20)[0]
     assert parameters.set('publish_period', 0.1)[0]
-    received = Received(caller, '/quat_tools/sampled_orientations')
+    received = Collector(caller, PoseArray, '/quat_tools/sampled_orientations')
     try:
         messages = received.wait_for(4)
     finally:
@@ -185,7 +165,7 @@ def test_seed_parameter_makes_the_topic_reproducible(ros):
         for _ in range(2):
             process = NodeProcess('-p', 'seed:=11', '-p', 'sample_count:=50', name='seeded')
             try:
-                received = Received(caller, '/seeded/sampled_orientations')
+                received = Collector(caller, PoseArray, '/seeded/sampled_orientations')
                 sets.append(quats_of(received.wait_for(1, timeout=20.0)[0]))
                 received.close()
             finally:
