@@ -47,6 +47,8 @@ POSE_COUNTS = (1_000, 10_000, 100_000)
 FLOOR_COUNTS = (100_000, 1_000_000, 10_000_000)
 NODE_NAME = 'bench_sets'
 MB = 2.0 ** 20
+# The step of handler_costs that is the lower bound of seeded uniform sampling.
+NORMALS_STEP = 'sample: of it Generator.standard_normal(out=...) of 4e6 alone'
 
 
 # ---------------------------------------------------------------- in process
@@ -154,7 +156,13 @@ def publish_costs(counts=(100_000, 1_000_000), repeats=5):
 
 
 def handler_costs(n=1_000_000, repeats=3):
-    """Node side, in process: the large compact handlers and the so3 calls inside them."""
+    """
+    Node side, in process: the large compact handlers, each step of them, and the so3 calls.
+
+    Steps in the order the node meets them: rclpy's deserialization of the request (what the
+    node's executor does before the handler), the handler's parts, the serialization of the
+    response (after it). Best of `repeats`.
+    """
     import rclpy
     from quat_tools.node import QuatToolsNode
     from quat_tools.services import SERVICE_TYPES
@@ -162,40 +170,57 @@ def handler_costs(n=1_000_000, repeats=3):
     rclpy.init(context=context)
     candidates = so3.sample_uniform(n, 5)
     query = np.array([0.1, 0.2, 0.3, 0.9]) / np.linalg.norm([0.1, 0.2, 0.3, 0.9])
+    Nearest, Sample = SERVICE_TYPES['nearest_orientation'], SERVICE_TYPES['sample_orientations']
     try:
         node = QuatToolsNode(context=context, cli_args=[
             '--ros-args', '-r', '__node:=bench_sets_inproc'])
         callbacks = {s.srv_name.rsplit('/', 1)[-1]: s.callback for s in node.services}
         x, y, z, w = query.tolist()
-        nearest_request = SERVICE_TYPES['nearest_orientation'].Request(
+        nearest_data = serialize_message(Nearest.Request(
             query=Quaternion(x=x, y=y, z=z, w=w),
-            candidates_array=messages.quats_to_array_msg(candidates))
-        sample_request = SERVICE_TYPES['sample_orientations'].Request(
-            count=n, seed=1, compact=True)
+            candidates_array=messages.quats_to_array_msg(candidates)))
+        nearest_request = deserialize_message(nearest_data, Nearest.Request)
+        nearest_response = callbacks['nearest_orientation'](nearest_request, Nearest.Response())
+        assert nearest_response.success, nearest_response.message
+        angles = so3.nearest(query, candidates)[2]
+        sample_request = Sample.Request(count=n, seed=1, compact=True)
+        sample_response = callbacks['sample_orientations'](sample_request, Sample.Response())
+        out = np.empty((n, 4))
         steps = {
             'nearest_orientation handler (10^6 compact)': lambda: callbacks[
-                'nearest_orientation'](nearest_request,
-                                       SERVICE_TYPES['nearest_orientation'].Response()),
-            'so3.nearest(query, candidates)': lambda: so3.nearest(query, candidates),
-            'so3.normalize(candidates) (the node\'s validation)': lambda: so3.normalize(
+                'nearest_orientation'](nearest_request, Nearest.Response()),
+            'nearest: deserialize the request (32 MB, rclpy)': lambda: deserialize_message(
+                nearest_data, Nearest.Request),
+            'nearest: validation (norms of the candidates)': lambda: node._orientations(
+                nearest_request, 'candidates', 'candidates_array', [], unit=False),
+            'nearest: so3.nearest(query, candidates)': lambda: so3.nearest(query, candidates),
+            'nearest: fill the angles field (8 MB)': lambda: messages.set_float64_field(
+                Nearest.Response(), 'angles', messages.float64_field(angles)),
+            'nearest: serialize the response (rclpy)': lambda: serialize_message(
+                nearest_response),
+            'so3.normalize(candidates) (the validation before)': lambda: so3.normalize(
                 candidates, return_norm=True),
             'sample_orientations handler (10^6 compact)': lambda: callbacks[
-                'sample_orientations'](sample_request,
-                                       SERVICE_TYPES['sample_orientations'].Response()),
-            'so3.sample_uniform(10**6)': lambda: so3.sample_uniform(n, 1),
+                'sample_orientations'](sample_request, Sample.Response()),
+            'sample: so3.sample_uniform(10**6)': lambda: so3.sample_uniform(n, 1),
+            NORMALS_STEP: lambda: np.random.default_rng(1).standard_normal(out=out),
+            'sample: fill the field (messages.quats_to_array_msg)': lambda:
+                messages.quats_to_array_msg(out),
+            'sample: serialize the response (32 MB, rclpy)': lambda: serialize_message(
+                sample_response),
         }
-        out = {}
+        out_times = {}
         for name, fn in steps.items():
             samples = []
             for _ in range(repeats):
                 start = time.perf_counter()
                 fn()
                 samples.append(time.perf_counter() - start)
-            out[name] = min(samples)
+            out_times[name] = min(samples)
         node.destroy_node()
     finally:
         rclpy.try_shutdown(context=context)
-    return out
+    return out_times
 
 
 # ---------------------------------------------------------------- over DDS
@@ -251,7 +276,12 @@ def round_trips(client, node_pid, repeats, log):
 
 
 def nearest_compact(client, count=1_000_000, repeats=5):
-    """nearest_orientation over `count` compact candidates, checked against scipy."""
+    """
+    nearest_orientation over `count` compact candidates, checked against scipy.
+
+    Interleaved with the floor node answering ready-made `count` angles to the same request
+    (the transport floor: 32 MB in, 8 MB out, rclpy on both sides). Returns (ours, floor).
+    """
     from quat_tools.services import SERVICE_TYPES
     candidates = Rotation.random(count, random_state=5).as_quat()
     query = Rotation.random(random_state=6)
@@ -260,15 +290,19 @@ def nearest_compact(client, count=1_000_000, repeats=5):
     request = SERVICE_TYPES['nearest_orientation'].Request(
         query=Quaternion(x=x, y=y, z=z, w=w),
         candidates_array=messages.quats_to_array_msg(candidates))
-    times = []
-    for _ in range(repeats):
-        response, seconds = client.call(f'nearest_orientation@{NODE_NAME}', request,
-                                        timeout=60.0)
-        angles = np.frombuffer(response.angles, dtype=float)
-        assert response.success and response.index == int(np.argmin(expected))
-        assert np.allclose(angles, expected, atol=1e-9)
-        times.append(seconds)
-    return times
+    ours, floor = [], []
+    pair = [('ours', f'nearest_orientation@{NODE_NAME}'),
+            ('floor', f'nearest_orientation@bench_floor_{count}')]
+    for round_ in range(repeats):
+        for side, key in (pair if round_ % 2 == 0 else pair[::-1]):
+            response, seconds = client.call(key, request, timeout=60.0)
+            angles = np.frombuffer(response.angles, dtype=float)
+            assert response.success and len(angles) == count
+            if side == 'ours':
+                assert response.index == int(np.argmin(expected))
+                assert np.allclose(angles, expected, atol=1e-9)
+            (ours if side == 'ours' else floor).append(seconds)
+    return ours, floor
 
 
 def _small_calls_worker(server, duration, ready, go, results):
@@ -386,13 +420,16 @@ def run(quick=False, log=print):
             client = bench_ros.Client('bench_sets_client')
             try:
                 client.wait([f'sample_orientations@{NODE_NAME}',
-                             f'nearest_orientation@{NODE_NAME}']
+                             f'nearest_orientation@{NODE_NAME}',
+                             'nearest_orientation@bench_floor_1000000']
                             + [f'sample_orientations@bench_floor_{n}' for n in FLOOR_COUNTS],
                             120.0)
                 results['round_trips'] = round_trips(client, node.pid, repeats, log)
-                results['nearest'] = nearest_compact(client, repeats=3 if quick else 5)
+                results['nearest'], results['nearest_floor'] = nearest_compact(
+                    client, repeats=3 if quick else 7)
                 log(f"  nearest over 10^6 compact: median "
-                    f"{statistics.median(results['nearest']):.3f} s")
+                    f"{statistics.median(results['nearest']):.3f} s, floor "
+                    f"{statistics.median(results['nearest_floor']):.3f} s")
                 results['small_during_large'] = small_during_large(
                     client, 4.0 if quick else 8.0)
                 log('  small requests during large ones: done')
@@ -447,13 +484,16 @@ def section(data):
             target += (f'; <= 1.3x floor: {"yes" if ok_ratio else "**no**"}; '
                        f'RSS <= 300 MB: {"yes" if ok_rss else "**no**"}')
             if not ok_ratio:
+                handlers = data.get('handlers', {})
                 misses.append(
                     f'compact SampleOrientations 10^6: {paired:.2f}x the floor '
-                    f'(target 1.3x): ours - floor = {fmt_time(median - floor_median)}, and '
-                    f'so3.sample_uniform(10**6) alone takes '
-                    f'{fmt_time(data["publish"][1_000_000]["sample_uniform"])} in process (4e6 '
-                    'normal draws and their normalization; the floor samples nothing); the '
-                    'same orientations as the PoseArray path need this sampler')
+                    f'(target 1.3x): ours - floor = {fmt_time(median - floor_median)}; the '
+                    'sample_orientations handler takes '
+                    f'{fmt_time(handlers["sample_orientations handler (10^6 compact)"])} in '
+                    'process, of it the 4e6 normal draws alone (Generator.standard_normal) '
+                    f'{fmt_time(handlers[NORMALS_STEP])} (the floor samples nothing); the '
+                    'same seeded orientations as today and as the PoseArray path need these '
+                    'draws')
             if not ok_rss:
                 misses.append(f'node peak RSS serving 10^6 compact: {peak / MB:.0f} MB')
         if count == 10_000_000:
@@ -466,44 +506,50 @@ def section(data):
         lines.append(f'| {count:,} | {fmt_time(median)} | {fmt_time(min(times))} | '
                      f'{floor_cells} | {poses_cell} | {peak / MB:.0f} MB | {target} |')
     publish = data['publish']
-    sample_1e6 = publish.get(1_000_000, {}).get('sample_uniform')
-    if 1_000_000 in trips['floor'] and sample_1e6:
-        gap = statistics.median(trips['compact'][1_000_000]) - statistics.median(
-            trips['floor'][1_000_000])
-        fill = data['fill']['fill']
-        ours_fill = [v for k, v in fill.items() if 'quats_to_array_msg' in k][0]
-        lines += ['', f'Of the {fmt_time(gap)} between ours and the floor at 10^6, '
-                  f'`so3.sample_uniform(10**6)` alone takes {fmt_time(sample_1e6)} in process '
-                  f'(same run) and filling the field {fmt_time(ours_fill)}: the floor does '
-                  'neither.']
-    nearest = data['nearest']
-    median = statistics.median(nearest)
     handlers = data.get('handlers', {})
+    sample_1e6 = handlers.get('sample_orientations handler (10^6 compact)')
+    normals = handlers.get(NORMALS_STEP)
+    if 1_000_000 in trips['floor'] and sample_1e6:
+        floor_1e6 = statistics.median(trips['floor'][1_000_000])
+        gap = statistics.median(trips['compact'][1_000_000]) - floor_1e6
+        lines += ['', f'Of the {fmt_time(gap)} between ours and the floor at 10^6, the '
+                  f'sample_orientations handler takes {fmt_time(sample_1e6)} in process (same '
+                  f'run; table below), and of it the 4e6 normal draws alone '
+                  f'(`Generator.standard_normal`, which the same seeded values need) '
+                  f'{fmt_time(normals)}: the floor does neither. The draws alone are '
+                  f'{normals / floor_1e6:.2f}x the floor median, so 1.3x is out of reach '
+                  'while the node draws the values it answers.']
+    nearest, nearest_floor = data['nearest'], data.get('nearest_floor')
+    median = statistics.median(nearest)
+    floor_text = ''
+    if nearest_floor:
+        floor_text = (f'; the floor answering ready-made angles to the same request, '
+                      f'interleaved: median {fmt_time(statistics.median(nearest_floor))}, best '
+                      f'{fmt_time(min(nearest_floor))}')
     lines += ['', f'`nearest_orientation` over 10^6 compact candidates (32 MB request, 8 MB of '
               f'angles back; answer checked against scipy): median {fmt_time(median)}, best '
-              f'{fmt_time(min(nearest))} over {len(nearest)} runs (target <= 0.3 s: '
+              f'{fmt_time(min(nearest))} over {len(nearest)} runs{floor_text} (target <= 0.3 s: '
               f'{"yes" if median <= 0.3 else "**no**"}).']
     if handlers:
-        lines += ['', 'The large handlers in process (no DDS; best of 3, same run), and the '
-                  'so3 calls inside them:', '', '| step | time |', '|---|---|']
+        lines += ['', 'The large handlers in process (no DDS; best of 3, same run), each step '
+                  '(rclpy\'s deserialization of the request before the handler, its '
+                  'serialization of the response after it) and the so3 calls inside them:',
+                  '', '| step | time |', '|---|---|']
         lines += [f'| {name} | {fmt_time(value)} |' for name, value in handlers.items()]
     if median > 0.3:
         cause = ''
         if handlers:
-            cause = (f': the handler alone takes '
+            cause = (f': the handler takes '
                      f'{fmt_time(handlers["nearest_orientation handler (10^6 compact)"])} in '
-                     f'process, of it so3.nearest '
-                     f'{fmt_time(handlers["so3.nearest(query, candidates)"])} (it validates and '
-                     'normalizes the candidates itself, in nearest and again in distance) and '
-                     "the node's own validation (so3.normalize) "
-                     f'{fmt_time(handlers[next(k for k in handlers if "normalize" in k)])}; '
-                     'the rest is moving 32 MB in and 8 MB out')
-            normalize = handlers[next(k for k in handlers if 'normalize' in k)]
-            if normalize > handlers['so3.nearest(query, candidates)']:
-                cause += ('. so3.normalize is slower here than so3.nearest, which normalizes '
-                          'twice: since main 534a2a0 `so3.quaternions._short_float_rows` calls '
-                          '`tolist()` on the whole (n, 4) array before it checks n <= 16 '
-                          '(about 0.6 s per 10^6 rows)')
+                     f'process (of it so3.nearest '
+                     f'{fmt_time(handlers["nearest: so3.nearest(query, candidates)"])}, the '
+                     'validation '
+                     f'{fmt_time(handlers["nearest: validation (norms of the candidates)"])}), '
+                     'rclpy deserializing the request '
+                     f'{fmt_time(handlers["nearest: deserialize the request (32 MB, rclpy)"])}')
+        if nearest_floor:
+            cause += (f'; the transport floor alone (ready-made answer, same request) has median '
+                      f'{fmt_time(statistics.median(nearest_floor))}')
         misses.append(f'nearest_orientation over 10^6 compact candidates: {median:.3f} s'
                       + cause)
     small = data['small_during_large']

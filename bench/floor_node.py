@@ -26,11 +26,16 @@ serves ``~/quaternion_to_matrix`` with the quat_tools type and a constant answer
 the message type alone costs over SetBool; ``--compact N`` also serves ``~/sample_orientations``
 with the quat_tools type, answering every request with the same ready-made QuaternionArray of N
 orientations (the transport floor of a compact SampleOrientations call: rclpy's conversion and
-serialization, DDS, the client's deserialization; no sampling, no filling).
+serialization, DDS, the client's deserialization; no sampling, no filling), and
+``~/nearest_orientation``, answering every request with the same ready-made N angles (the
+transport floor of a nearest call over N compact candidates: the request still travels and is
+deserialized).
 """
 
 import argparse
 import sys
+
+import numpy as np
 
 from quat_tools.node import spin_node
 import rclpy.utilities
@@ -59,9 +64,18 @@ class FloorNode(Node):
             self._ready.quaternions = messages.quats_to_array_msg(
                 so3.sample_uniform(compact, 1), 'map')
             self.create_service(SampleOrientations, '~/sample_orientations', self._ready_made)
+            from quat_tools_interfaces.srv import NearestOrientation
+            self._ready_nearest = NearestOrientation.Response(success=True)
+            messages.set_float64_field(self._ready_nearest, 'angles', messages.float64_field(
+                np.linspace(0.0, 3.0, compact)))
+            self.create_service(NearestOrientation, '~/nearest_orientation',
+                                self._ready_made_nearest)
 
     def _ready_made(self, request, response):
         return self._ready
+
+    def _ready_made_nearest(self, request, response):
+        return self._ready_nearest
 
     @staticmethod
     def _constant(request, response):

@@ -184,10 +184,21 @@ def float64_field(values):
     return field
 
 
-# The generated setter of a float64[] field copies an array.array once more (array.array('d',
-# value)) unless ROS_PYTHON_CHECK_FIELDS is set; while the slots are the known ones, the ready
-# array.array is stored directly (what the setter stores, without the copy).
-_FAST_XYZW = _slots_are(QuaternionArray, '_header', '_xyzw')
+def set_float64_field(msg, name, field):
+    """
+    Store an ``array.array('d')`` (say, from :func:`float64_field`) as the field `name` of `msg`.
+
+    The generated setter of a ``float64[]`` field copies an ``array.array`` once more
+    (``array.array('d', value)``) unless ``ROS_PYTHON_CHECK_FIELDS=1``; while the message has
+    the slot ``_<name>`` and does not check its fields, the array is stored there directly
+    (what the setter stores, without the copy). Otherwise the setter does its checks.
+    """
+    if (isinstance(field, array.array) and field.typecode == 'd'
+            and not getattr(msg, '_check_fields', True)
+            and '_' + name in getattr(type(msg), '__slots__', ())):
+        setattr(msg, '_' + name, field)
+    else:
+        setattr(msg, name, field)
 
 
 def quats_to_array_msg(quats, frame_id='', stamp=None):
@@ -196,10 +207,7 @@ def quats_to_array_msg(quats, frame_id='', stamp=None):
     msg.header.frame_id = frame_id
     if stamp is not None:
         msg.header.stamp = stamp
-    if _FAST_XYZW:
-        msg._xyzw = float64_field(quats)
-    else:
-        msg.xyzw = float64_field(quats)
+    set_float64_field(msg, 'xyzw', float64_field(quats))
     return msg
 
 

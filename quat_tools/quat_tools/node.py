@@ -366,12 +366,14 @@ class QuatToolsNode(Node):
             notes.append(f'`{field}` had norm {norm:.9g}; normalized')
         return unit
 
-    def _orientations(self, request, list_field, array_field, notes):
+    def _orientations(self, request, list_field, array_field, notes, unit=True):
         """
         Return the unit quaternions of a list field or of its compact alternative, (n, 4).
 
         The list (``geometry_msgs/Quaternion[]``, at most max_sample_count) and the
         ``QuaternionArray`` (at most max_compact_count) are alternatives: giving both is refused.
+        With ``unit=False`` the rows are validated and noted the same way but returned as given,
+        for so3 functions that normalize them anyway.
         """
         listed, packed = getattr(request, list_field), getattr(request, array_field).xyzw
         if len(packed) and len(listed):
@@ -379,22 +381,39 @@ class QuatToolsNode(Node):
                              f'`{array_field}` ({len(packed)} values), not both')
         if not len(packed):
             self._check_length(list_field, len(listed))
-            return self._unit_rows(messages.quats_from_msgs(listed), list_field, notes)
+            return self._unit_rows(messages.quats_from_msgs(listed), list_field, notes,
+                                   unit=unit)
         if len(packed) % 4:
             raise ValueError(f'`{array_field}.xyzw` has {len(packed)} values, not a multiple '
                              f'of 4 (rows x, y, z, w); {len(packed) % 4} left over')
         self._check_length(array_field, len(packed) // 4, 'max_compact_count')
         return self._unit_rows(messages.quats_from_array_msg(getattr(request, array_field)),
-                               array_field, notes, packed=True)
+                               array_field, notes, packed=True, unit=unit)
 
-    def _unit_rows(self, quats, field, notes, packed=False):
-        """Return the rows (n, 4) normalized, noting those that were not unit."""
-        unit, norm = self._normalized(quats, field, packed)
+    def _unit_rows(self, quats, field, notes, packed=False, unit=True):
+        """Return the rows (n, 4) normalized (or as given), noting those that were not unit."""
+        if unit:
+            quats, norm = self._normalized(quats, field, packed)
+        else:
+            norm = self._row_norms(quats, field, packed)
         off = np.abs(norm - 1.0) > self.settings.quaternion_norm_tolerance
         if off.any():
             notes.append(f'{np.count_nonzero(off)} of {len(quats)} `{field}` were not unit '
                          f'(norms {norm.min():.9g} .. {norm.max():.9g}); normalized')
-        return unit
+        return quats
+
+    def _row_norms(self, quats, field, packed=False):
+        """
+        Return the norms of rows (n, 4), refusing the rows :meth:`_normalized` refuses.
+
+        The plain ``sqrt(sum of squares)`` (what so3 computes for finite, not extreme rows) in
+        one pass, without the unit rows; anything else (non-finite, zero, extreme magnitudes)
+        goes through :meth:`_normalized` for its checks and messages.
+        """
+        norm = np.sqrt(np.einsum('ij,ij->i', quats, quats))
+        if norm.min() >= ZERO_NORM and norm.max() < math.inf:  # False for NaN
+            return norm
+        return self._normalized(quats, field, packed)[1]
 
     @staticmethod
     def _normalized(quats, field, packed=False):
@@ -582,10 +601,12 @@ class QuatToolsNode(Node):
 
     def _nearest_orientation(self, request, response, notes):
         query = self._quaternion(request.query, 'query', notes)
-        candidates = self._orientations(request, 'candidates', 'candidates_array', notes)
+        # so3.nearest normalizes the candidates itself (by row blocks): validated only here.
+        candidates = self._orientations(request, 'candidates', 'candidates_array', notes,
+                                        unit=False)
         index, angle, angles = so3.nearest(query, candidates)
         response.index, response.angle = int(index), float(angle)
-        response.angles = messages.float64_field(angles)
+        messages.set_float64_field(response, 'angles', messages.float64_field(angles))
 
     # ---------------------------------------------------------------- sampling and the topic
 

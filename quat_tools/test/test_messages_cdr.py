@@ -158,3 +158,19 @@ def test_float64_field_takes_any_float_array():
     field = messages.float64_field(values)
     assert field.typecode == 'd' and field.tolist() == values.reshape(-1).tolist()
     assert len(messages.float64_field(np.empty(0))) == 0
+
+
+def test_set_float64_field_equals_the_setter():
+    from quat_tools_interfaces.srv import NearestOrientation
+    field = messages.float64_field(np.linspace(0.0, 3.0, 1001))
+    stored, assigned = NearestOrientation.Response(), NearestOrientation.Response()
+    messages.set_float64_field(stored, 'angles', field)
+    assigned.angles = field
+    assert stored == assigned and stored.angles.tolist() == field.tolist()
+    # (the serialized bytes may differ in their padding, which rclpy leaves uninitialized)
+    assert deserialize_message(serialize_message(stored), NearestOrientation.Response) == assigned
+    checked = NearestOrientation.Response(check_fields=True)
+    messages.set_float64_field(checked, 'angles', field)
+    assert checked.angles.tolist() == field.tolist()
+    with pytest.raises(AssertionError):
+        messages.set_float64_field(checked, 'angles', 'not floats')

@@ -162,6 +162,39 @@ def test_compact_inputs_agree_with_the_list_form_and_scipy(caller):
     assert min(np.abs(from_msg(average.orientation) - s * expected).max() for s in (1, -1)) < 1e-8
 
 
+def test_nearest_over_many_compact_candidates_matches_scipy(caller):
+    # More candidates than a row block of so3.nearest, unit and not; bad rows far from the start.
+    quats = random_quaternions(50_000, seed=43)
+    quats[::7] *= 3.0
+    query = random_quaternions(1, seed=44)[0]
+    nearest = caller.call('nearest_orientation', query=to_msg(query),
+                          candidates_array=packed(quats))
+    assert nearest.success, nearest.message
+    expected = (Rotation.from_quat(query).inv() * Rotation.from_quat(quats)).magnitude()
+    assert nearest.index == int(np.argmin(expected))
+    assert nearest.angle == nearest.angles[nearest.index]
+    np.testing.assert_allclose(nearest.angles, expected, atol=1e-12)
+    assert f'{len(quats[::7])} of 50000 `candidates_array` were not unit' in nearest.message
+    unit = caller.call('nearest_orientation', query=to_msg(query),
+                       candidates_array=packed(quats[1::7]))
+    assert unit.success and unit.message == ''
+    huge = quats.copy()
+    huge[33_333] *= 1e200  # valid: so3 rescales it
+    nearest = caller.call('nearest_orientation', query=to_msg(query),
+                          candidates_array=packed(huge))
+    assert nearest.success, nearest.message
+    np.testing.assert_allclose(nearest.angles, expected, atol=1e-12)
+    for row, words in (((0, 0, 0, 0.0), ['`candidates_array.xyzw[133332:133336]`', 'zero']),
+                       ((0, 0, 1e-13, 0.0), ['`candidates_array.xyzw[133332:133336]`', 'zero',
+                                             '1e-13']),
+                       ((0, INF, 0, 1.0), ['`candidates_array.xyzw[133333]`', 'inf', 'finite']),
+                       ((0, 0, NAN, 1.0), ['`candidates_array.xyzw[133334]`', 'nan', 'finite'])):
+        bad = quats.copy()
+        bad[33_333] = row
+        assert_refused(caller.call('nearest_orientation', query=to_msg(query),
+                                   candidates_array=packed(bad)), words)
+
+
 def test_interpolate_compact_equals_the_list_answer(caller):
     a, b = to_msg([0.0, 0.0, 0.0, 1.0]), to_msg(Rotation.from_rotvec([0, 0, 3.0]).as_quat())
     for fields in (dict(steps=250), dict(max_step_angle=0.01)):

@@ -104,3 +104,43 @@ def test_nearest_single_query_float_path_matches_scipy():
             assert angles.shape == (m,)
             np.testing.assert_allclose(angles, ref, atol=1e-12)
             assert index == int(np.argmin(ref)) and angle == angles[index]
+
+
+@pytest.mark.parametrize('m', [9, 16383, 16384, 16385, 40000])
+def test_nearest_many_candidates_matches_brute_force_scipy(m):
+    # One query against many candidates (the row-block path), not unit, some near q and -q.
+    rng = np.random.default_rng(m)
+    query = rng.normal(size=4)
+    candidates = rng.normal(size=(m, 4)) * rng.uniform(0.01, 100.0, size=(m, 1))
+    unit_query = query / np.linalg.norm(query)
+    candidates[m // 3] = -3.0 * unit_query + 1e-9 * rng.normal(size=4)
+    candidates[m - 2] = 0.5 * unit_query + 1e-7 * rng.normal(size=4)
+    ref = (Rotation.from_quat(query).inv() * Rotation.from_quat(candidates)).magnitude()
+    index, angle, angles = so3.nearest(query, candidates)
+    assert angles.shape == (m,)
+    np.testing.assert_allclose(angles, ref, atol=1e-12)
+    assert index == int(np.argmin(ref)) and angle == angles[index]
+    # the same distances one by one (so3.distance, a different code path)
+    for i in (0, m // 3, m - 2, m - 1):
+        assert angles[i] == pytest.approx(so3.distance(query, candidates[i]), abs=1e-15)
+
+
+def test_nearest_many_candidates_extreme_and_bad_rows():
+    # A block with rows of extreme magnitude takes the rescaling path; bad rows keep the
+    # index of the whole array in the message.
+    rng = np.random.default_rng(52)
+    query = rng.normal(size=4)
+    candidates = rng.normal(size=(40000, 4))
+    candidates[20000] *= 1e-170
+    candidates[30000] *= 1e170
+    ref = (Rotation.from_quat(query).inv() * Rotation.from_quat(
+        candidates / np.abs(candidates).max(axis=1, keepdims=True))).magnitude()
+    index, angle, angles = so3.nearest(query, candidates)
+    np.testing.assert_allclose(angles, ref, atol=1e-12)
+    assert index == int(np.argmin(ref))
+    candidates[20000] = 0.0
+    with pytest.raises(ValueError, match=r'`candidates`.*zero.*\(20000,\)'):
+        so3.nearest(query, candidates)
+    candidates[20000] = (0.0, np.nan, 0.0, 1.0)
+    with pytest.raises(ValueError, match=r'`candidates`.*finite.*\(20000, 1\)'):
+        so3.nearest(query, candidates)

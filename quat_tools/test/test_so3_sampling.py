@@ -179,3 +179,16 @@ def test_sample_near_in_row_blocks_stays_in_the_ball():
     theta = (center.inv() * Rotation.from_quat(q)).magnitude()
     assert np.all(theta <= 0.7 * (1.0 + 1e-12))
     assert stats.kstest(theta, lambda t: (t - np.sin(t)) / (0.7 - math.sin(0.7))).pvalue > 1e-3
+
+
+@pytest.mark.parametrize('n', [2, 16383, 16384, 16385, 50000])
+def test_sample_uniform_is_the_normalized_normals_in_order(n):
+    # The draws, independent of the row blocks: standard normals in C order, normalized, w >= 0.
+    for seed in (0, 11):
+        draws = np.random.default_rng(seed).standard_normal((n, 4))
+        expected = draws / np.linalg.norm(draws, axis=1, keepdims=True) * np.sign(
+            draws[:, 3:])
+        q = so3.sample_uniform(n, rng=seed)
+        np.testing.assert_allclose(q, expected, atol=1e-15)
+        # a longer draw from the same seed starts with the same rows, bit for bit
+        np.testing.assert_array_equal(so3.sample_uniform(n + 1000, rng=seed)[:n], q)

@@ -21,9 +21,13 @@ Convention: the geodesic distance of two rotations is the rotation angle of ``R1
 Imports: :mod:`._common`, :mod:`.matrices`.
 """
 
+import functools
+
 import numpy as np
 
-from ._common import _ARRAY_OPS, _FLOAT_OPS, _float_split_norm, _single_floats, _unit_quat
+from ._common import (
+    _ARRAY_OPS, _FLOAT_OPS, _as_array, _blockwise, _direct_unit, _float_split_norm,
+    _single_floats, _unit_quat)
 from .matrices import matrix_to_quat
 
 
@@ -135,22 +139,37 @@ def nearest(query, candidates):
 
     """
     single = _single_floats(query, 4)
-    query = _unit_quat(query, 'query', canonical=False) if single is None else None
-    candidates = _unit_quat(candidates, 'candidates', canonical=False)
+    if single is None:
+        query = _unit_quat(query, 'query', canonical=False)
+    else:
+        query = _float_split_norm(single)[0]
+    candidates = _as_array(candidates, 'candidates', (4,))
     if candidates.ndim != 2 or len(candidates) == 0:
         raise ValueError(
             f'Expected `candidates` to have shape (m, 4) with m >= 1, got {candidates.shape}.')
-    if single is not None and len(candidates) <= _FLOAT_NEAREST_MAX:
-        # One query, a few candidates: the distances in plain floats.
-        unit = _float_split_norm(single)[0]
-        angles = np.array([_geodesic_distance(_FLOAT_OPS, unit, c)
-                           for c in candidates.tolist()])
-    else:
-        if query is None:
-            query = np.array(_float_split_norm(single)[0])
-        angles = _geodesic_distance(_ARRAY_OPS, query[..., None, :], candidates)
+    angles = None
+    if single is not None and len(candidates) > _FLOAT_NEAREST_MAX:
+        # One query, many candidates: normalized and measured by cache-sized row blocks
+        # (None when a block needs the validation and rescaling of _unit_quat).
+        angles = _blockwise(
+            functools.partial(_unit_block_distances, np.array(query)), candidates, ())
+    if angles is None:
+        candidates = _unit_quat(candidates, 'candidates', canonical=False)
+        if single is not None and len(candidates) <= _FLOAT_NEAREST_MAX:
+            # One query, a few candidates: the distances in plain floats.
+            angles = np.array([_geodesic_distance(_FLOAT_OPS, query, c)
+                               for c in candidates.tolist()])
+        else:
+            query = np.asarray(query)
+            angles = _geodesic_distance(_ARRAY_OPS, query[..., None, :], candidates)
     index = angles.argmin(axis=-1)
     angle = np.take_along_axis(angles, index[..., None], axis=-1)[..., 0]
     if index.ndim == 0:
         return int(index), float(angle), angles
     return index, angle, angles
+
+
+def _unit_block_distances(query, rows):
+    """Distances of a unit `query` (4,) to rows (k, 4) normalized first, or None (see nearest)."""
+    result = _direct_unit(_ARRAY_OPS, rows)
+    return None if result is None else _geodesic_distance(_ARRAY_OPS, query, result[0])
