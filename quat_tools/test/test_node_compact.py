@@ -192,7 +192,7 @@ def test_nearest_over_many_compact_candidates_matches_scipy(caller):
         bad = quats.copy()
         bad[33_333] = row
         assert_refused(caller.call('nearest_orientation', query=to_msg(query),
-                                   candidates_array=packed(bad)), words)
+                                   candidates_array=packed(bad)), words, 'nearest_orientation')
 
 
 def test_interpolate_compact_equals_the_list_answer(caller):
