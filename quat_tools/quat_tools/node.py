@@ -528,7 +528,8 @@ class QuatToolsNode(Node):
         response.quaternion = messages.quat_to_msg(so3.euler_to_quat(angles, self._axes(request)))
 
     def _compose_orientations(self, request, response, notes):
-        quats = self._orientations(request, 'orientations', 'orientations_array', notes)
+        quats = self._orientations(request, 'orientations', 'orientations_array', notes,
+                                   unit=False)  # so3 normalizes them
         response.orientation = messages.quat_to_msg(so3.compose(quats))
 
     def _orientation_distance(self, request, response, notes):
@@ -591,7 +592,8 @@ class QuatToolsNode(Node):
             response.orientations = messages.quats_to_msgs(path)
 
     def _average_orientations(self, request, response, notes):
-        quats = self._orientations(request, 'orientations', 'orientations_array', notes)
+        quats = self._orientations(request, 'orientations', 'orientations_array', notes,
+                                   unit=False)  # so3 normalizes them
         weights = None
         if len(request.weights):
             weights = np.asarray(request.weights, dtype=float)
