@@ -1,5 +1,5 @@
 # Everything goes through tools/workspace.sh; see README.md.
-.PHONY: run test bench soak build clean
+.PHONY: run test bench accuracy soak build clean
 
 run:
 	@bash tools/workspace.sh run
@@ -9,6 +9,9 @@ test:
 
 bench:
 	@bash tools/workspace.sh bench
+
+accuracy:
+	@bash tools/workspace.sh accuracy
 
 soak:
 	@bash tools/workspace.sh soak

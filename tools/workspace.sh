@@ -20,6 +20,7 @@
 #   tools/workspace.sh cli    call a service / read the topic of a running node (quat_tools_cli)
 #   tools/workspace.sh test   run every test, or the test files given; pytest's summary line last
 #   tools/workspace.sh bench  run the benchmarks in bench/
+#   tools/workspace.sh accuracy  write docs/ACCURACY.md (so3 vs exact arithmetic, no ROS needed)
 #   tools/workspace.sh soak   run the long reliability run (not in CI)
 #   tools/workspace.sh build  only build
 #
@@ -163,6 +164,11 @@ case "$cmd" in
     cd "$ROOT"
     exec python bench/run_all.py "$@"
     ;;
+  accuracy)
+    activate_ros
+    cd "$ROOT"
+    exec python bench/accuracy.py "$@"
+    ;;
   soak)
     build
     pick_test_domain
@@ -173,7 +179,7 @@ case "$cmd" in
     build
     ;;
   *)
-    echo "usage: $0 {run|cli|test|bench|soak|build} [args...]" >&2
+    echo "usage: $0 {run|cli|test|bench|accuracy|soak|build} [args...]" >&2
     exit 2
     ;;
 esac

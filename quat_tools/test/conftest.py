@@ -30,6 +30,8 @@ os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 100 + 1))
 def pytest_addoption(parser):
     parser.addoption('--soak', action='store_true',
                      help='run the long reliability run (10x counts, 10 minutes of traffic)')
+    parser.addoption('--accuracy-slow', action='store_true',
+                     help='test_so3_accuracy with 10x the cases (a few minutes)')
 
 
 @pytest.fixture(scope='session')

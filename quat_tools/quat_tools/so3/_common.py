@@ -61,6 +61,27 @@ def _as_array(x, name, tail):
     return a
 
 
+def _broadcast_lead(first, second):
+    """
+    Return the broadcast leading shape of two named arrays, or raise naming both.
+
+    `first` and `second` are ``(name, array, tail)`` with `tail` the number of trailing
+    dimensions that are not broadcast (1 for quaternions and vectors, 0 for scalars).
+    """
+    (name1, a1, tail1), (name2, a2, tail2) = first, second
+    try:
+        return np.broadcast_shapes(a1.shape[:a1.ndim - tail1], a2.shape[:a2.ndim - tail2])
+    except ValueError:
+        raise ValueError(_shape_mismatch(name1, a1.shape, name2, a2.shape,
+                                         'leading dimensions that broadcast')) from None
+
+
+def _shape_mismatch(name1, shape1, name2, shape2, requirement):
+    """Return the message for arguments whose shapes do not fit together."""
+    return (f'Expected `{name1}` and `{name2}` to have {requirement}, got shapes '
+            f'{tuple(shape1)} and {tuple(shape2)}.')
+
+
 def _first_index(mask):
     """Index tuple of the first True entry of `mask` (for error messages)."""
     return tuple(int(i) for i in np.argwhere(mask)[0])
@@ -319,6 +340,36 @@ def _unit_quat(q, name, canonical=True, return_norm=False):
         # w == 0 (or underflowed to 0): the sign is decided by x, y, z.
         _canonicalize_unit(unit)
     return (unit, norm) if return_norm else unit
+
+
+# Quaternions whose squared norms lie in this range can be used as they are by the formulas
+# that only need ratios of their components (distance, Euler angles): their products and
+# squares of products neither overflow nor underflow harmfully.
+_MODERATE_NORM2 = (1e-100, 1e100)
+
+
+def _float_moderate(values):
+    """Quaternion of 4 floats itself if its squared norm is moderate, else scaled by 2^k."""
+    n2 = _float_sum_squares(values)
+    if _MODERATE_NORM2[0] <= n2 <= _MODERATE_NORM2[1]:
+        return values
+    return _moderate_quat(np.array(values), 'q').tolist()
+
+
+def _moderate_quat(q, name):
+    """
+    Validate quaternions `q` (..., 4) and return them with moderate norms, not normalized.
+
+    `q` itself if every squared norm is moderate, else `q` scaled by powers of two (exact).
+    Formulas that only need ratios of the components avoid the rounding of a
+    normalization this way.
+    """
+    a = _as_array(q, name, (4,))
+    n2 = _array_sum_squares(a)
+    if n2.min(initial=1.0) >= _MODERATE_NORM2[0] and n2.max(initial=1.0) <= _MODERATE_NORM2[1]:
+        return a
+    _unit_quat(a, name, canonical=False)  # validation: finite, not zero
+    return np.ldexp(a, -_power_of_two_scale(np.abs(a).max(axis=-1))[..., None])
 
 
 def _canonical_unit_floats(values):

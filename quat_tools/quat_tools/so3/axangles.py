@@ -19,7 +19,7 @@ Convention: ``q = cos(theta/2) + sin(theta/2) n`` with unit axis ``n``; returned
 ``theta = 2 atan2(|q_vec|, w)`` in ``[0, pi]`` and the axis of the identity is ``(1, 0, 0)``;
 a rotation vector is ``theta n``.
 
-Imports: :mod:`._common`, :mod:`.matrices`.
+Imports: :mod:`._common`, :mod:`._angles`, :mod:`.matrices`.
 """
 
 import math
@@ -28,10 +28,11 @@ import numpy as np
 
 from ._common import (
     _ARRAY_OPS, _FLOAT_OPS, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _array_sum_squares, _as_array,
-    _blockwise, _broadcast_view, _canonical_floats, _canonical_unit_floats, _canonicalize_unit,
-    _check_finite, _float_scale, _float_split_norm, _single_floats, _split_norm, _unit_quat,
-    _where_text)
-from .matrices import matrix_to_quat, quat_to_matrix
+    _blockwise, _broadcast_view, _canonical_floats, _canonical_sign, _canonical_unit_floats,
+    _canonicalize_unit, _check_finite, _float_moderate, _float_scale, _float_split_norm,
+    _moderate_quat, _single_floats, _split_norm, _unit_quat, _where_text)
+from ._angles import _CUBE_TURNS, _cube_half_angles
+from .matrices import _float_matrix, matrix_to_quat, quat_to_matrix
 
 
 _X_AXIS = (1.0, 0.0, 0.0)
@@ -134,9 +135,7 @@ def axis_angle_to_quat(axis, angle):
     """
     axis_single = _single_floats(axis, 3)
     if axis_single is not None and type(angle) in (float, int) and math.isfinite(angle):
-        unit_axis = _float_split_norm(axis_single)[0]
-        factor, w = _axis_factor_and_w(_FLOAT_OPS, angle)
-        return np.array(_canonical_floats(_float_scale(unit_axis, factor) + [w]))
+        return np.array(_canonical_floats(_axis_angle_floats(axis_single, angle)))
     axis = _as_array(axis, 'axis', (3,))
     angle = _as_array(angle, 'angle', ())
     norm2 = _array_sum_squares(axis)
@@ -160,6 +159,20 @@ def axis_angle_to_quat(axis, angle):
     if safe:
         return _blockwise(_axis_angle_block_safe, axis, (4,), angle, norm2)
     return _blockwise(_axis_angle_block, axis, (4,), angle)
+
+
+def _single_axis_angle(axis, angle):
+    """``(axis floats, angle)`` for a single non-zero axis and finite angle, else None."""
+    axis_single = _single_floats(axis, 3)
+    if axis_single is not None and type(angle) in (float, int) and math.isfinite(angle):
+        return axis_single, angle
+    return None
+
+
+def _axis_angle_floats(axis, angle):
+    """Quaternion [x, y, z, w] (not canonical) of 3 axis floats and an angle."""
+    factor, w = _axis_factor_and_w(_FLOAT_OPS, angle)
+    return _float_scale(_float_split_norm(axis)[0], factor) + [w]
 
 
 def _axis_angle_block_safe(axis, angle, norm2):
@@ -219,8 +232,52 @@ def axis_angle_to_matrix(axis, angle):
     ----------
     .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions.
 
+    Notes
+    -----
+    The matrix of :func:`axis_angle_to_quat`, except that angles which are
+    the floats of multiples of 90 degrees (``np.pi / 2``, ``np.pi``, ...) or
+    of 120 degrees (``2 * np.pi / 3``, ...) are taken as those multiples: the
+    half-angle sine and cosine are exact, and the vector part is
+    ``axis * sqrt(sin^2 / |axis|^2)``, so the turns of the cube group about
+    axes like ``[0, 0, 1]``, ``[1, 1, 0]`` or ``[1, 1, 1]`` give exact 0 and
+    +-1 entries.  This moves the result by less than the rounding of
+    ``np.pi`` (< 0.3 eps).
+
     """
-    return quat_to_matrix(axis_angle_to_quat(axis, angle))
+    single = _single_axis_angle(axis, angle)
+    if single is not None:
+        values = _CUBE_TURNS.get(0.5 * single[1])
+        if values is None:
+            return _float_matrix(_axis_angle_floats(*single))
+        return quat_to_matrix(_cube_turn_rows(np.array([single[0]]), np.array([values]))[0])
+    q = axis_angle_to_quat(axis, angle)  # also validates
+    lead = q.shape[:-1]
+    mask, values = _cube_half_angles(
+        np.broadcast_to(np.asarray(angle, dtype=np.float64), lead), _CUBE_TURNS)
+    if mask is not None:
+        rows = q.reshape(-1, 4)  # a view of the new array q
+        axis = np.broadcast_to(np.asarray(axis, dtype=np.float64), lead + (3,))
+        rows[mask.reshape(-1)] = _cube_turn_rows(axis.reshape(-1, 3)[mask.reshape(-1)], values)
+    return quat_to_matrix(q)
+
+
+def _cube_turn_rows(axis, values):
+    """
+    Canonical quaternions (k, 4) of axes (k, 3) and exact half-angle ``cos, sin, sin^2``.
+
+    ``[axis sqrt(sin^2 / |axis|^2) sign(sin), cos]``: correctly rounded for the cube turns
+    (e.g. ``sqrt(0.5 / 1)``, ``sqrt(0.75 / 3)``).  A zero or extreme axis keeps the
+    general formula.
+    """
+    norm2 = _array_sum_squares(axis)
+    safe = (norm2 >= _SAFE_NORM2_MIN) & (norm2 <= _SAFE_NORM2_MAX)
+    norm2 = np.where(safe, norm2, 1.0)
+    factor = np.copysign(np.sqrt(values[:, 2] / norm2), values[:, 1])
+    rows = np.concatenate([axis * factor[:, None], values[:, :1]], axis=1)
+    rows[~safe] = _unit_quat(_quat_from_unit_axis(
+        _split_norm(axis[~safe])[0], 2.0 * np.arctan2(values[~safe, 1], values[~safe, 0])),
+        'axis')
+    return _canonicalize_unit(rows * np.where(rows[:, 3:] < 0.0, -1.0, 1.0))
 
 
 def quat_to_rotvec(q):
@@ -242,8 +299,30 @@ def quat_to_rotvec(q):
     .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions.
 
     """
-    axis, angle = quat_to_axis_angle(q)
-    return axis * angle[..., None]
+    single = _single_floats(q, 4)
+    if single is not None:
+        x, y, z, w = _float_moderate(single)
+        sign = _canonical_sign(_FLOAT_OPS, single)
+        return np.array(_float_scale([x, y, z], _rotvec_factor(_FLOAT_OPS, x, y, z, w, sign)))
+    q = _moderate_quat(q, 'q')
+    x, y, z, w = (q[..., n] for n in range(4))
+    with np.errstate(invalid='ignore', divide='ignore'):  # v = 0: factor 0 below
+        factor = _rotvec_factor(_ARRAY_OPS, x, y, z, w, _canonical_sign(_ARRAY_OPS, q))
+    return q[..., :3] * np.where(np.isfinite(factor), factor, 0.0)[..., None]
+
+
+def _rotvec_factor(ops, x, y, z, w, sign):
+    """
+    ``+-theta / |v|`` of a quaternion of any moderate norm (v its vector part).
+
+    ``theta = 2 atan2(|v|, |w|)`` and ``v / |v|`` are invariant under scaling, so the rotation
+    vector is ``v`` times this one factor: fewer roundings than ``axis * angle``.  For
+    ``v = 0`` the float version returns 0 and the array version NaN (set to 0 by the caller).
+    """
+    s = ops.sqrt(x * x + y * y + z * z)
+    if not ops.any(s):
+        return 0.0 * s
+    return (2.0 * sign) * ops.atan2(s, ops.abs(w)) / s
 
 
 def rotvec_to_quat(rotvec):

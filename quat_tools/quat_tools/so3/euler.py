@@ -20,7 +20,7 @@ the order the rotations are applied, angles in the order of the letters), or ``'
 (extrinsic) / ``'XYZ'`` (intrinsic) as in scipy; the middle angle at a singular value is gimbal
 lock (third angle 0).
 
-Imports: :mod:`._common`.
+Imports: :mod:`._common`, :mod:`._angles`.
 """
 
 import math
@@ -30,8 +30,9 @@ import numpy as np
 
 from ._common import (
     _ARRAY_OPS, _FLOAT_OPS, _array_columns, _as_array, _blockwise, _canonical_floats,
-    _canonicalize_unit, _check_finite, _float_split_norm, _single_floats, _stack_last,
-    _unit_quat)
+    _canonicalize_unit, _check_finite, _float_moderate, _moderate_quat, _single_floats,
+    _stack_last)
+from ._angles import _array_half_cos_sin, _float_half_cos_sin
 
 
 # Middle Euler angle this close to its singular values counts as gimbal lock
@@ -86,6 +87,12 @@ def _permutation_sign(i, j, k):
 
 
 def _intrinsic_setup(axes):
+    """Return :func:`_setup_of` `axes`, from the table of every valid string (or raise)."""
+    setup = _SETUPS.get(axes) if isinstance(axes, str) else None
+    return setup if setup is not None else _setup_of(axes)
+
+
+def _setup_of(axes):
     """
     Return the intrinsic form of an Euler axes string.
 
@@ -105,6 +112,9 @@ def _intrinsic_setup(axes):
     return i, j, k, m, eps, proper, extrinsic, negative_middle
 
 
+_SETUPS = {axes: _setup_of(axes) for axes in EULER_AXES}
+
+
 def _euler_quat_components(ops, t1, t2, t3, i, j, m, eps, proper):
     """
     Components ``[x, y, z, w]`` of ``e_i(t1) e_j(t2) e_k(t3)`` (not canonical).
@@ -114,9 +124,10 @@ def _euler_quat_components(ops, t1, t2, t3, i, j, m, eps, proper):
     Euler, else ``k == m``.  Expanded with the Hamilton product and
     ``e_i e_j = eps e_m`` [1]_.
     """
-    c1, s1 = ops.cos(0.5 * t1), ops.sin(0.5 * t1)
-    c2, s2 = ops.cos(0.5 * t2), ops.sin(0.5 * t2)
-    c3, s3 = ops.cos(0.5 * t3), ops.sin(0.5 * t3)
+    half_cos_sin = _float_half_cos_sin if ops is _FLOAT_OPS else _array_half_cos_sin
+    c1, s1 = half_cos_sin(t1)
+    c2, s2 = half_cos_sin(t2)
+    c3, s3 = half_cos_sin(t3)
     if proper:
         q_i = s1 * c2 * c3 + c1 * c2 * s3
         q_j = c1 * s2 * c3 + s1 * s2 * s3
@@ -152,7 +163,9 @@ def euler_to_quat(angles, axes='sxyz'):
     Returns
     -------
     ndarray, shape (..., 4)
-        Canonical unit quaternions.  Extrinsic ``(a, b, c)`` with angles
+        Canonical unit quaternions; angles that are the floats of multiples
+        of pi/2 (``np.pi / 2``, ``-np.pi``, ...) are taken as those multiples,
+        so the cube rotations come out exact.  Extrinsic ``(a, b, c)`` with angles
         ``(t1, t2, t3)`` is ``e_c(t3) e_b(t2) e_a(t1)``, intrinsic is
         ``e_a(t1) e_b(t2) e_c(t3)``, with ``e_a(t)`` the rotation by ``t``
         about axis ``a``.
@@ -171,9 +184,14 @@ def euler_to_quat(angles, axes='sxyz'):
         return np.array(_canonical_floats(q))
     a = _as_array(angles, 'angles', (3,))
     _check_finite(a, 'angles')
-    columns = _array_columns(a)
-    q = _euler_quat_components(_ARRAY_OPS, *(columns[n] for n in order), i, j, m, eps, proper)
-    return _canonicalize_unit(_stack_last(q, a.shape[:-1]))
+
+    def kernel(block):
+        columns = _array_columns(block)
+        q = _euler_quat_components(
+            _ARRAY_OPS, *(columns[n] for n in order), i, j, m, eps, proper)
+        return _canonicalize_unit(_stack_last(q, (len(block),)))
+
+    return _blockwise(kernel, a, (4,))
 
 
 def _wrap_angle(ops, angle):
@@ -217,7 +235,9 @@ def quat_to_euler(q, axes='sxyz', return_gimbal_lock=False):
 
     Notes
     -----
-    Direct method of [3]_ derived for this convention: for intrinsic axes
+    Direct method of [3]_ derived for this convention, on the quaternion as
+    given (only ratios of its components matter, so it is not normalized,
+    which keeps full accuracy near gimbal lock): for intrinsic axes
     ``(i, j, k)`` put ``a = w, b = q_i, c = q_j, d = eps q_m`` (proper Euler)
     and, for Tait-Bryan, ``(a, b, c, d) <- (a - c, b - d, a + c, b + d)``,
     which turns the problem into a proper Euler one with the middle angle
@@ -238,12 +258,14 @@ def quat_to_euler(q, axes='sxyz', return_gimbal_lock=False):
     setup = (eps, proper, extrinsic, negative_middle)
     single = _single_floats(q, 4)
     if single is not None:
-        unit = _float_split_norm(single)[0]
+        # Only ratios of the components matter: no normalization, whose rounding the
+        # cancellations near gimbal lock would amplify.
+        unit = _float_moderate(single)
         first, middle, third, lock = _euler_from_components(
             _FLOAT_OPS, unit[3], unit[i], unit[j], unit[m], *setup)
         angles = np.array([first, middle, third])
         return (angles, np.bool_(lock)) if return_gimbal_lock else angles
-    q = _unit_quat(q, 'q', canonical=False)
+    q = _moderate_quat(q, 'q')
     result = _blockwise(lambda block: _stack_last(_euler_from_components(
         _ARRAY_OPS, block[:, 3], block[:, i], block[:, j], block[:, m], *setup), (len(block),)),
         q, (4,))

@@ -18,7 +18,7 @@ Interpolation and averaging of rotations: slerp, interpolate, average.
 Convention: interpolation follows the shortest geodesic (``q`` vs ``-q`` chosen for an angle
 <= pi); the average is Markley's eigenvector one, insensitive to the signs of the inputs.
 
-Imports: :mod:`._common`, :mod:`.quaternions`, :mod:`.axangles`, :mod:`.metrics`.
+Imports: :mod:`._common`, :mod:`._angles`, :mod:`.quaternions`, :mod:`.axangles`, :mod:`.metrics`.
 """
 
 import math
@@ -26,10 +26,11 @@ import math
 import numpy as np
 
 from ._common import (
-    _BLOCK_ROWS, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _as_angle_array, _as_array, _check_finite,
-    _single_floats, _unit_quat)
+    _BLOCK_ROWS, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _as_angle_array, _as_array, _broadcast_lead,
+    _check_finite, _shape_mismatch, _single_floats, _unit_quat)
+from ._angles import _array_half_cos_sin, _float_half_cos_sin
 from .quaternions import conjugate, multiply
-from .axangles import axis_angle_to_quat, quat_to_axis_angle
+from .axangles import quat_to_axis_angle
 from .metrics import distance
 
 
@@ -62,14 +63,24 @@ def slerp(q0, q1, t):
     if _single_floats(q0, 4) is None or _single_floats(q1, 4) is None:
         q0 = _unit_quat(q0, 'q0')
         q1 = _unit_quat(q1, 'q1')
+        _broadcast_lead(('q0', q0, 1), ('q1', q1, 1))
     t = _as_angle_array(t, 't')
     axis, angle = quat_to_axis_angle(multiply(conjugate(q0), q1))
+    # The fraction t of the relative rotation, [sin(t angle / 2) axis, cos(t angle / 2)]: sine
+    # and cosine, rounded less than axis_angle_to_quat's tangent form.
     if angle.ndim == 0 and t.size <= _FLOAT_SLERP_MAX:
         # Single end rotations and a few steps: the same functions on floats are cheapest.
-        rows = [multiply(q0, axis_angle_to_quat(axis, step * float(angle)))
-                for step in t.ravel().tolist()]
+        axis = axis.tolist()
+        rows = []
+        for step in t.ravel().tolist():
+            cos, sin = _float_half_cos_sin(step * float(angle))
+            rows.append(multiply(q0, [sin * axis[0], sin * axis[1], sin * axis[2], cos]))
         return np.array(rows).reshape(t.shape + (4,))
-    return multiply(q0, axis_angle_to_quat(axis, t.reshape(t.shape + (1,) * angle.ndim) * angle))
+    cos, sin = _array_half_cos_sin(t.reshape(t.shape + (1,) * angle.ndim) * angle)
+    delta = np.empty(cos.shape + (4,))
+    np.multiply(axis, sin[..., None], out=delta[..., :3])
+    delta[..., 3] = cos
+    return multiply(q0, delta)
 
 
 # Up to this many steps between two single rotations, slerp() runs in plain floats.
@@ -168,14 +179,15 @@ def average(qs, weights=None):
     else:
         w = _as_array(weights, 'weights', ())
         if w.shape != (len(q),):
-            raise ValueError(
-                f'Expected `weights` to have shape ({len(q)},) like `qs`, got {w.shape}.')
+            raise ValueError(_shape_mismatch(
+                'qs', q.shape, 'weights', w.shape,
+                f'one weight per quaternion, `weights` of shape ({len(q)},)'))
         _check_finite(w, 'weights')
         if (w < 0.0).any():
             raise ValueError(f'Expected `weights` to be >= 0, got {w.min():g}.')
         if not (w > 0.0).any():
             raise ValueError('Expected `weights` to have a positive entry, got all zeros.')
-        w = w / w.max()
+        w = np.ldexp(w, -np.frexp(w.max())[1])  # scaled by a power of two: no rounding
     if len(q) == 1:
         # M = q q^T / |q|^2: its top eigenvector is the (canonical) unit quaternion itself.
         return _unit_quat(q, 'qs')[0]

@@ -18,7 +18,7 @@ Distances on SO(3) and the nearest-candidate query.
 Convention: the geodesic distance of two rotations is the rotation angle of ``R1^T R2`` (of
 ``q1^-1 q2``) in ``[0, pi]``, insensitive to ``q`` vs ``-q``.
 
-Imports: :mod:`._common`, :mod:`.matrices`.
+Imports: :mod:`._common`, :mod:`.matrices`, :mod:`.quaternions`.
 """
 
 import functools
@@ -26,9 +26,10 @@ import functools
 import numpy as np
 
 from ._common import (
-    _ARRAY_OPS, _FLOAT_OPS, _as_array, _blockwise, _direct_unit, _float_split_norm,
-    _single_floats, _unit_quat)
+    _ARRAY_OPS, _FLOAT_OPS, _MODERATE_NORM2, _array_sum_squares, _as_array, _blockwise,
+    _broadcast_lead, _float_moderate, _moderate_quat, _single_floats)
 from .matrices import matrix_to_quat
+from .quaternions import _hamilton
 
 
 def distance(q1, q2):
@@ -38,17 +39,24 @@ def distance(q1, q2):
     Parameters
     ----------
     q1, q2 : array_like, shape (..., 4)
-        Quaternions ``[x, y, z, w]`` (normalized first); leading dimensions
+        Quaternions ``[x, y, z, w]`` (any non-zero norm); leading dimensions
         broadcast.  ``q`` and ``-q`` are the same rotation.
 
     Returns
     -------
     ndarray, shape (...)
         Rotation angle of ``q1^-1 q2`` (equivalently of ``R1^T R2``) in
-        ``[0, pi]``, computed as ``4 atan2(|q1 - q2|, |q1 + q2|)`` after
-        flipping ``q2`` to ``q1 . q2 >= 0``; accurate for tiny angles (no
-        ``acos``).  It is a metric, invariant under left and right
+        ``[0, pi]``, computed as ``2 atan2(|v|, |w|)`` of the product
+        ``(v, w) = q1* q2``, which is invariant under scaling of either input,
+        so no normalization (and its rounding) is needed; accurate for tiny
+        angles (no ``acos``).  It is a metric, invariant under left and right
         multiplication.
+
+    Raises
+    ------
+    ValueError
+        Invalid quaternions, or leading dimensions of `q1` and `q2` that do
+        not broadcast (the message gives both shapes).
 
     References
     ----------
@@ -60,24 +68,42 @@ def distance(q1, q2):
     q_single = _single_floats(q2, 4)
     if p_single is not None and q_single is not None:
         return np.float64(_geodesic_distance(
-            _FLOAT_OPS, _float_split_norm(p_single)[0], _float_split_norm(q_single)[0]))
-    return _geodesic_distance(_ARRAY_OPS, _unit_quat(q1, 'q1', canonical=False),
-                              _unit_quat(q2, 'q2', canonical=False))
+            _FLOAT_OPS, _float_moderate(p_single), _float_moderate(q_single)))
+    p = _moderate_quat(q1, 'q1')
+    q = _moderate_quat(q2, 'q2')
+    if p.shape == q.shape and p.size >= 4096:  # large: cache-sized blocks, contiguous columns
+        return _blockwise(_distance_block, p, (), q)
+    _broadcast_lead(('q1', p, 1), ('q2', q, 1))
+    return _geodesic_distance(_ARRAY_OPS, [p[..., n] for n in range(4)],
+                              [q[..., n] for n in range(4)])
+
+
+def _distance_block(p, q):
+    """Distances (n,) of quaternions p, q (n, 4) of moderate norms."""
+    return _geodesic_distance(_ARRAY_OPS, p.T.copy(), q.T.copy())
 
 
 def _geodesic_distance(ops, p, q):
     """
-    Return ``4 atan2(|p - q|, |p + q|)`` of unit quaternions, ``q`` flipped to ``p . q >= 0``.
+    ``2 atan2(|v|, |w|)`` of ``(v, w) = p* q``, for quaternions given as component sequences.
 
-    Flipping ``q`` swaps the two norms, and ``p . q >= 0`` exactly when
-    ``|p - q| <= |p + q|``, so this is ``4 atan2(smaller, larger)``.
+    Only the ratio of ``|v|`` and ``|w|`` matters, so the norms of `p` and `q` drop out.
     """
-    difference = ops.subtract(p, q)
-    total = ops.add(p, q)
-    difference_norm = ops.sqrt(ops.sum_squares(difference))
-    total_norm = ops.sqrt(ops.sum_squares(total))
-    return 4.0 * ops.atan2(ops.minimum(difference_norm, total_norm),
-                           ops.maximum(difference_norm, total_norm))
+    px, py, pz, pw = p
+    return _geodesic_distance_of_product(ops, *_hamilton((-px, -py, -pz, pw), q))
+
+
+def _geodesic_distance_of_product(ops, x, y, z, w):
+    """``2 atan2(|v|, |w|)`` of the product ``(v, w) = p* q`` given by its components."""
+    return 2.0 * ops.atan2(ops.sqrt(x * x + y * y + z * z), ops.abs(w))
+
+
+def _conjugate_left_matrix(px, py, pz, pw):
+    """Return the 4x4 matrix ``L`` with ``L q = p* q`` (Hamilton product, x, y, z, w)."""
+    return np.array([[pw, pz, -py, -px],
+                     [-pz, pw, px, -py],
+                     [py, -px, pw, -pz],
+                     [px, py, pz, pw]])
 
 
 def matrix_distance(R1, R2, tolerance=1e-3, project=False):
@@ -119,7 +145,7 @@ def nearest(query, candidates):
     Parameters
     ----------
     query : array_like, shape (..., 4)
-        Query quaternions (normalized first).
+        Query quaternions (any non-zero norm).
     candidates : array_like, shape (m, 4)
         Candidate quaternions, m >= 1.
 
@@ -140,28 +166,32 @@ def nearest(query, candidates):
     """
     single = _single_floats(query, 4)
     if single is None:
-        query = _unit_quat(query, 'query', canonical=False)
+        query = _moderate_quat(query, 'query')
     else:
-        query = _float_split_norm(single)[0]
+        query = np.array(_float_moderate(single))
     candidates = _as_array(candidates, 'candidates', (4,))
     if candidates.ndim != 2 or len(candidates) == 0:
         raise ValueError(
             f'Expected `candidates` to have shape (m, 4) with m >= 1, got {candidates.shape}.')
     angles = None
-    if single is not None and len(candidates) > _FLOAT_NEAREST_MAX:
-        # One query, many candidates: normalized and measured by cache-sized row blocks
-        # (None when a block needs the validation and rescaling of _unit_quat).
-        angles = _blockwise(
-            functools.partial(_unit_block_distances, np.array(query)), candidates, ())
+    if query.ndim == 1 and len(candidates) > _FLOAT_NEAREST_MAX:
+        # One query, many candidates: q* c is linear in c, one matrix product (BLAS) per
+        # cache-sized block (None when a block needs the validation and rescaling).
+        angles = _blockwise(functools.partial(
+            _block_distances, _conjugate_left_matrix(*query.tolist())), candidates, ())
     if angles is None:
-        candidates = _unit_quat(candidates, 'candidates', canonical=False)
-        if single is not None and len(candidates) <= _FLOAT_NEAREST_MAX:
+        candidates = _moderate_quat(candidates, 'candidates')
+        if query.ndim == 1 and len(candidates) <= _FLOAT_NEAREST_MAX:
             # One query, a few candidates: the distances in plain floats.
-            angles = np.array([_geodesic_distance(_FLOAT_OPS, query, c)
+            unit = query.tolist()
+            angles = np.array([_geodesic_distance(_FLOAT_OPS, unit, c)
                                for c in candidates.tolist()])
+        elif query.ndim == 1:
+            angles = _geodesic_distance_of_product(
+                _ARRAY_OPS, *(_conjugate_left_matrix(*query.tolist()) @ candidates.T))
         else:
-            query = np.asarray(query)
-            angles = _geodesic_distance(_ARRAY_OPS, query[..., None, :], candidates)
+            angles = _geodesic_distance(_ARRAY_OPS, [query[..., None, n] for n in range(4)],
+                                        [candidates[:, n] for n in range(4)])
     index = angles.argmin(axis=-1)
     angle = np.take_along_axis(angles, index[..., None], axis=-1)[..., 0]
     if index.ndim == 0:
@@ -169,7 +199,13 @@ def nearest(query, candidates):
     return index, angle, angles
 
 
-def _unit_block_distances(query, rows):
-    """Distances of a unit `query` (4,) to rows (k, 4) normalized first, or None (see nearest)."""
-    result = _direct_unit(_ARRAY_OPS, rows)
-    return None if result is None else _geodesic_distance(_ARRAY_OPS, query, result[0])
+def _block_distances(matrix, rows):
+    """
+    Return the distances of the query of `matrix` (its left matrix) to rows (k, 4).
+
+    None if some squared norm of the rows is not moderate (see :func:`nearest`).
+    """
+    norm2 = _array_sum_squares(rows)
+    if not (norm2.min() >= _MODERATE_NORM2[0] and norm2.max() <= _MODERATE_NORM2[1]):  # NaN too
+        return None
+    return _geodesic_distance_of_product(_ARRAY_OPS, *(matrix @ rows.T))

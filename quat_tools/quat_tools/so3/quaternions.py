@@ -18,18 +18,17 @@ Quaternion algebra: normalize, canonicalize, conjugate, inverse, multiply, compo
 Convention: ``[x, y, z, w]``; the Hamilton product ``pq = (p0 q0 - p.q, p0 q + q0 p + p x q)``
 is "apply ``q`` first, then ``p``"; ``x' = q x q*`` rotates a vector (Mason, Lecture 8).
 
-Imports: :mod:`._common`.
+Imports: :mod:`._common`, :mod:`.matrices` (the matrix entries :func:`rotate` applies).
 """
-
-import math
 
 import numpy as np
 
 from ._common import (
     _ARRAY_OPS, _BLOCK_ROWS, _IDENTITY, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _array_sum_squares,
-    _as_array, _blockwise, _broadcast_view, _canonical_floats, _canonical_unit_floats,
-    _canonicalize_unit, _check_finite, _direct_unit, _float_split_norm, _single_floats,
-    _stack_last, _unit_quat)
+    _as_array, _blockwise, _broadcast_lead, _broadcast_view, _canonical_floats,
+    _canonical_unit_floats, _canonicalize_unit, _check_finite, _direct_unit, _float_split_norm,
+    _single_floats, _stack_last, _unit_quat)
+from .matrices import _float_entries, _float_matrix, _matrix_entries
 
 
 def _hamilton(p, q):
@@ -223,7 +222,7 @@ def multiply(p, q):
             _hamilton(_float_split_norm(p_single)[0], _float_split_norm(q_single)[0])))
     p = _unit_quat(p, 'p', canonical=False)
     q = _unit_quat(q, 'q', canonical=False)
-    lead = np.broadcast_shapes(p.shape[:-1], q.shape[:-1])
+    lead = _broadcast_lead(('p', p, 1), ('q', q, 1))
     product = _stack_last(_hamilton(np.moveaxis(p, -1, 0), np.moveaxis(q, -1, 0)), lead)
     return _unit_quat(product, 'product')
 
@@ -319,15 +318,22 @@ def rotate(q, v):
     Parameters
     ----------
     q : array_like, shape (..., 4)
-        Quaternions ``[x, y, z, w]`` (normalized first).
+        Quaternions ``[x, y, z, w]`` (any non-zero norm).
     v : array_like, shape (..., 3)
         Vectors; leading dimensions broadcast with those of `q`.
 
     Returns
     -------
     ndarray, shape (..., 3)
-        ``v + 2 w (u x v) + 2 u x (u x v)`` with ``u`` the vector part of the
-        unit quaternion, which expands ``q v q*``.
+        ``R v`` with ``R`` the matrix of :func:`quat_to_matrix` (the same
+        rotation as expanding ``q v q*``, and rounded less: no normalization,
+        and no cancellation between ``v`` and ``2 u x (u x v)`` near 180 degrees).
+
+    Raises
+    ------
+    ValueError
+        Invalid `q` or `v`, or leading dimensions that do not broadcast (the
+        message gives both shapes).
 
     References
     ----------
@@ -338,52 +344,43 @@ def rotate(q, v):
     q_single = _single_floats(q, 4)
     v_single = _single_floats(v, 3, allow_zero=True)
     if q_single is not None and v_single is not None:
-        return np.array(_rotated(*_float_split_norm(q_single, _SQRT2)[0], *v_single))
+        return np.array(_rotated(_float_entries(q_single), *v_single))
     q = _as_array(q, 'q', (4,))
     norm2 = _array_sum_squares(q)
     if not (norm2.min(initial=1.0) >= _SAFE_NORM2_MIN
             and norm2.max(initial=1.0) <= _SAFE_NORM2_MAX):  # also NaN
         # Rare: extreme magnitudes, zeros or non-finite values (validated here).
         q = _unit_quat(q, 'q', canonical=False)
-        norm2 = _array_sum_squares(q)
     v = _as_array(v, 'v', (3,))
     _check_finite(v, 'v')
     if q.ndim == 1 and v.ndim > 1:
-        # One rotation, many vectors: rotate the basis, then one matrix product (BLAS).
-        unit = _float_split_norm(q.tolist(), _SQRT2)[0]
-        columns = np.array([_rotated(*unit, *e) for e in np.eye(3).tolist()])
-        return (v.reshape(-1, 3) @ columns).reshape(v.shape)
-    lead = np.broadcast_shapes(q.shape[:-1], v.shape[:-1])
+        # One rotation, many vectors: its matrix, then one matrix product (BLAS).
+        return (v.reshape(-1, 3) @ _float_matrix(q.tolist()).T).reshape(v.shape)
+    lead = _broadcast_lead(('q', q, 1), ('v', v, 1))
     return _blockwise(_rotate_block, _broadcast_view(q, lead + (4,)), (3,),
-                      _broadcast_view(v, lead + (3,)), _broadcast_view(norm2, lead))
+                      _broadcast_view(v, lead + (3,)))
 
 
-# Unit quaternions scaled by this give the rotated vector without a factor 2.
-_SQRT2 = math.sqrt(2.0)
-
-
-def _rotated(x, y, z, w, vx, vy, vz):
+def _rotated(r, vx, vy, vz):
     """
-    Components of ``v + w t + u x t`` with ``t = u x v``, ``[u, w] = sqrt(2) q`` (unit ``q``).
+    Components of ``R v`` for the 9 entries `r` (row major) of a rotation matrix.
 
-    That is ``v + 2 w (u x v) + 2 u x (u x v)`` of the unit quaternion, the
-    vector part of ``q v q*``.
+    The diagonal term is added last: it carries the rotation's largest cancellation (no
+    ``v + 2 u x (u x v)`` near 180 degrees, and no normalization of the quaternion).
     """
-    tx = y * vz - z * vy
-    ty = z * vx - x * vz
-    tz = x * vy - y * vx
-    return (vx + (w * tx + (y * tz - z * ty)),
-            vy + (w * ty + (z * tx - x * tz)),
-            vz + (w * tz + (x * ty - y * tx)))
+    return ((r[1] * vy + r[2] * vz) + r[0] * vx,
+            (r[3] * vx + r[5] * vz) + r[4] * vy,
+            (r[6] * vx + r[7] * vy) + r[8] * vz)
 
 
-def _rotate_block(q, v, norm2):
-    """Rotated vectors (n, 3) of vectors (n, 3) by quaternions (n, 4) of squared norms `norm2`."""
+def _rotate_block(q, v):
+    """Rotated vectors (n, 3) of vectors (n, 3) by quaternions (n, 4) of safe norms."""
     n = len(q)
     columns = np.empty((7, n))  # contiguous components: faster products than strided ones
-    np.multiply(q.T, _SQRT2 / np.sqrt(norm2), out=columns[:4])
+    np.copyto(columns[:4], q.T)
     np.copyto(columns[4:], v.T)
+    r, _ = _matrix_entries(*columns[:4])
     out = np.empty((3, n))
-    for i, component in enumerate(_rotated(*columns)):
+    for i, component in enumerate(_rotated(r, *columns[4:])):
         out[i] = component
     return out.T

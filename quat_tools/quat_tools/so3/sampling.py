@@ -97,8 +97,22 @@ def sample_uniform(n, rng=None):
     return out
 
 
-# The real root of psi^4 = psi + 4 (Alexa 2022).
-_SUPER_FIBONACCI_PSI = 1.533751168755204288118041
+# 1 / sqrt(2) and 1 / psi (psi^4 = psi + 4, Alexa 2022) as 26-bit heads plus tails:
+# s * head is exact for s = i + 1/2, i < 2^26, so the turns s / sqrt(2) and s / psi are
+# reduced modulo 1 without the rounding error of s times a rounded constant (which grows
+# with s: about 70 eps at s = 50); sin and cos of the small reduced angles are also faster.
+_TURN_HEADS = np.array([[0.7071067690849304], [0.6519962400197983]])
+
+
+_TURN_TAILS = np.array([[1.210161710447897e-08], [3.159336265990178e-09]])
+
+
+def _fractional_turns(s):
+    """``s / sqrt(2)`` and ``s / psi`` modulo 1, in about [-0.5, 0.5]: shape (2, n)."""
+    turns = _TURN_HEADS * s
+    turns -= np.rint(turns)
+    turns += _TURN_TAILS * s
+    return turns
 
 
 def sample_super_fibonacci(n):
@@ -131,10 +145,13 @@ def sample_super_fibonacci(n):
     ratio = s / n if n else s
     r = np.sqrt(ratio)
     big_r = np.sqrt(1.0 - ratio)
-    alpha = (2.0 * np.pi / math.sqrt(2.0)) * s
-    beta = (2.0 * np.pi / _SUPER_FIBONACCI_PSI) * s
-    q = np.stack([r * np.sin(alpha), r * np.cos(alpha),
-                  big_r * np.sin(beta), big_r * np.cos(beta)], axis=-1)
+    angles = (2.0 * np.pi) * _fractional_turns(s)  # alpha, beta
+    sin, cos = np.sin(angles), np.cos(angles)
+    q = np.empty((n, 4))
+    np.multiply(r, sin[0], out=q[:, 0])
+    np.multiply(r, cos[0], out=q[:, 1])
+    np.multiply(big_r, sin[1], out=q[:, 2])
+    np.multiply(big_r, cos[1], out=q[:, 3])
     return _unit_quat(q, 'sample')
 
 

@@ -1,0 +1,176 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+so3 against exact (60-digit mpmath) arithmetic: error bounds in eps, exact cube rotations.
+
+Every public operation runs on random inputs and the hard regions of
+:mod:`accuracy_cases`; its largest error (in eps = 2^-52, against :mod:`exact`) must be at
+most the smaller of scipy's and transforms3d's on the same inputs plus 0.5 eps, or 4 eps
+where neither has the operation. The 24 cube rotations and the 180-degree turns about the
+coordinate axes and face diagonals must come out exact. ``--accuracy-slow`` runs ten
+times the cases (the fast default is a few thousand in all).
+"""
+
+import warnings
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import accuracy_cases as cases
+import exact as X
+from quat_tools import so3
+from quat_tools.so3 import _angles
+
+CASES_PER_OP = 240
+
+
+@pytest.fixture(scope='module')
+def measured(request):
+    """``{op name: (op, exact answers, errors)}`` for every operation (computed once)."""
+    scale = 10 if request.config.getoption('--accuracy-slow') else 1
+    out = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore')  # scipy's gimbal lock warnings
+        for op in cases.operations(np.random.default_rng(2026), CASES_PER_OP * scale):
+            answers, errors = cases.measure(op)
+            out[op.name] = (op, answers, errors)
+    return out
+
+
+OPERATIONS = [op.name for op in cases.operations(np.random.default_rng(0), 8)]
+
+
+def test_every_public_operation_is_measured():
+    assert set(OPERATIONS) == set(so3.__all__) - {'EULER_AXES'}
+
+
+@pytest.mark.parametrize('name', OPERATIONS)
+def test_error_at_most_the_best_peer_plus_half_an_eps(measured, name):
+    op, answers, errors = measured[name]
+    table = cases.summary(op, answers, errors)
+    for region, row in table.items():
+        figures = {library: (cell.max, cell.count) for library, cell in row.items()}
+        if region != cases.LOCK_BAND:
+            assert cases.target(row)[0], (name, region, figures)
+    if cases.LOCK_BAND in table:
+        # so3 and scipy both set the third angle to 0 there by convention: same error ...
+        lock = table[cases.LOCK_BAND]
+        assert lock['so3'].max <= lock['scipy'].max + 0.5
+        # ... bounded by twice the middle angle's distance from the singular value
+        assert lock['so3'].max * float(X.EPS) <= 2.01e-7
+
+
+QUATERNION_OPS = ('normalize', 'canonicalize', 'conjugate', 'inverse', 'multiply', 'compose',
+                  'matrix_to_quat', 'axis_angle_to_quat', 'rotvec_to_quat', 'euler_to_quat',
+                  'slerp', 'interpolate', 'average', 'sample_uniform', 'sample_super_fibonacci',
+                  'sample_near')
+
+
+@pytest.mark.parametrize('name', QUATERNION_OPS)
+def test_returned_quaternions_have_norm_one_within_two_eps(measured, name):
+    op = measured[name][0]
+    q = np.concatenate([np.reshape(op.ours(case), (-1, 4)) for case in op.cases])
+    if op.batch is not None:
+        q = np.concatenate([q, np.reshape(op.batch(op.cases), (-1, 4))])
+    defect = max(float(X.norm_defect(row)) for row in q)
+    assert defect <= 2.0, (name, defect)
+
+
+@pytest.mark.parametrize('name', ['quat_to_matrix', 'axis_angle_to_matrix',
+                                  'nearest_rotation'])
+def test_matrices_stay_within_one_and_are_as_orthogonal_as_scipys(measured, name):
+    op = measured[name][0]
+    ours = np.array([op.ours(c) for c in op.cases])
+    batch = op.batch(op.cases)
+    assert np.abs(ours).max() <= 1.0 and np.abs(batch).max() <= 1.0
+    normal = [i for i, c in enumerate(op.cases) if not cases.extreme(c)]
+    theirs = np.array([op.peers['scipy'](op.cases[i]) for i in normal])
+    ours_error = so3.orthogonality_error(ours[normal]).max()
+    batch_error = so3.orthogonality_error(batch[normal]).max()
+    assert max(ours_error, batch_error) <= so3.orthogonality_error(theirs).max()
+
+
+# ---- exact answers where they are representable ----
+
+ROTATIONS = cases.exact_rotations()
+
+
+def test_there_are_33_rotations():
+    assert len(ROTATIONS) == 33 and len(cases.cube_rotations()) == 24
+
+
+@pytest.mark.parametrize('index', range(len(ROTATIONS)))
+def test_quat_to_matrix_is_exact(index):
+    m = ROTATIONS[index]
+    q = cases.exact_quaternion(m)
+    for quaternion in (q, cases.integer_form(q), -3.0 * q):
+        np.testing.assert_array_equal(so3.quat_to_matrix(quaternion), m)
+        np.testing.assert_array_equal(so3.quat_to_matrix(quaternion[None])[0], m)
+
+
+@pytest.mark.parametrize('index', range(len(ROTATIONS)))
+def test_axis_angle_to_matrix_is_exact(index):
+    m = ROTATIONS[index]
+    axis, angle = cases.cube_axis_angle(m)
+    for a, t in ((axis, angle), (-axis, -angle), (2.0 * axis, angle)):
+        np.testing.assert_array_equal(so3.axis_angle_to_matrix(a, t), m)
+        np.testing.assert_array_equal(so3.axis_angle_to_matrix(a[None], np.array([t]))[0], m)
+
+
+@pytest.mark.parametrize('axes', ['sxyz', 'rzyx', 'szxz', 'ZYX'])
+def test_euler_to_quat_then_quat_to_matrix_is_exact(axes):
+    for m in ROTATIONS:
+        angles = cases.cube_euler(m, axes)
+        np.testing.assert_array_equal(so3.quat_to_matrix(so3.euler_to_quat(angles, axes)), m)
+        batch = so3.quat_to_matrix(so3.euler_to_quat(angles[None], axes))[0]
+        np.testing.assert_array_equal(batch, m)
+
+
+def test_matrix_to_quat_gives_exact_or_correctly_rounded_components():
+    allowed = {0.0, 1.0, 0.5, float(X.mp.sqrt(X.mpf(1) / 2))}
+    batch = so3.matrix_to_quat(np.array(ROTATIONS, dtype=float))
+    for m, q_batch in zip(ROTATIONS, batch):
+        q = so3.matrix_to_quat(m.astype(float))
+        np.testing.assert_array_equal(q, cases.exact_quaternion(m))
+        np.testing.assert_array_equal(q_batch, cases.exact_quaternion(m))
+        assert set(np.abs(q)) <= allowed
+
+
+def test_every_cube_half_angle_is_recognized():
+    for table in (_angles._CUBE_TURNS, _angles._QUARTER_TURNS):
+        keys = np.array(sorted(table))
+        mask, values = _angles._cube_half_angles(2.0 * keys, table)
+        assert mask.all()
+        np.testing.assert_array_equal(values, [table[k] for k in keys])
+        for key, (cos, sin, sin2) in table.items():
+            twelfths = X.mp.nint(X.mpf(key) / (X.mp.pi / 12)) / 12  # intended angle / pi
+            assert abs(X.mpf(key) - twelfths * X.mp.pi) < 1e-15
+            assert cos == float(X.mp.cospi(twelfths)) and sin == float(X.mp.sinpi(twelfths))
+            assert sin2 == float(X.mp.sinpi(twelfths) ** 2)
+
+
+def test_the_reproducers_of_the_issue():
+    np.testing.assert_array_equal(so3.quat_to_matrix([0, 0, 1, 0]),
+                                  np.diag([-1.0, -1.0, 1.0]))
+    assert so3.quat_to_matrix(so3.normalize([0, 0, 1, 1]))[0, 0] == 0.0
+
+
+def test_peers_agree_on_the_cube_rotations():
+    """The independent check of the integer matrices above: scipy's cube group."""
+    ours = {tuple(m.ravel()) for m in cases.cube_rotations()}
+    theirs = {tuple(np.rint(m).astype(int).ravel())
+              for m in Rotation.create_group('O').as_matrix()}
+    assert ours == theirs
