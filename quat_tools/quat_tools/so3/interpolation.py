@@ -181,7 +181,7 @@ def average(qs, weights=None):
         if w.shape != (len(q),):
             raise ValueError(_shape_mismatch(
                 'qs', q.shape, 'weights', w.shape,
-                f'one weight per quaternion, `weights` of shape ({len(q)},)'))
+                f'one weight per quaternion (weights of shape ({len(q)},))'))
         _check_finite(w, 'weights')
         if (w < 0.0).any():
             raise ValueError(f'Expected `weights` to be >= 0, got {w.min():g}.')
