@@ -47,7 +47,8 @@ fix_wheel_cmake_paths() {
   local py_include numpy_include
   py_include=$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["include"])')
   numpy_include=$("$VENV/bin/python" -c 'import numpy; print(numpy.get_include())')
-  grep -rlZ '/opt/python/cp311-cp311' "$VENV/share" --include='*.cmake' 2>/dev/null \
+  # (nothing left to fix, e.g. in an existing venv whose requirements changed, is fine too)
+  { grep -rlZ '/opt/python/cp311-cp311' "$VENV/share" --include='*.cmake' 2>/dev/null || true; } \
     | xargs -0 -r sed -i \
       -e "s#/opt/python/cp311-cp311/include/python3.11#$py_include#g" \
       -e "s#/opt/python/cp311-cp311/lib/python3.11/site-packages/numpy/_core/include#$numpy_include#g"
