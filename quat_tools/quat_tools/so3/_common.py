@@ -169,6 +169,9 @@ def _float_split_norm(values, sign=1.0):
     exponent = math.frexp(maxabs)[1]
     unit, scaled_norm = _direct_unit(
         _FLOAT_OPS, [math.ldexp(v, -exponent) for v in values], sign)
+    if exponent > 0:  # as in _split_norm: a * factor, one rounding
+        shift, factor = _scale_down_factor(np.float64(sign / scaled_norm), exponent)
+        unit = [math.ldexp(v, -int(shift)) * float(factor) for v in values]
     try:
         return unit, math.ldexp(scaled_norm, exponent)
     except OverflowError:
@@ -277,9 +280,28 @@ def _split_norm(a, sign=1.0):
     # Scaled rows have squared norms in [0.25, 4); zero rows get a stand-in.
     unit, scaled_norm = _direct_unit(
         _ARRAY_OPS, np.where(zero, 1.0, np.ldexp(a, -exponent[..., None])), sign)
+    down = exponent > 0
+    if down.any():
+        # Scaling down can round small components (to subnormals) before the division; for
+        # those rows take a * factor, one rounding as in _direct_unit (see _scale_down_factor).
+        factor = np.broadcast_to(sign / scaled_norm, down.shape)[down]
+        shift, factor = _scale_down_factor(factor, exponent[down])
+        unit[down] = np.ldexp(a[down], -shift[..., None]) * factor[..., None]
     with np.errstate(over='ignore'):
         norm = np.ldexp(scaled_norm, exponent)
     return np.where(zero, 0.0, unit), np.where(zero[..., 0], 0.0, norm)
+
+
+def _scale_down_factor(scaled_factor, exponent):
+    """
+    Return ``(shift, factor)`` with ``a * 2**-shift * factor`` the unit of rows `a` scaled down.
+
+    `scaled_factor` is ``sign / |a 2**-exponent|``; ``factor = scaled_factor 2**-(exponent -
+    shift)`` is that of the unscaled row, exactly, with `shift` (0 to 3) keeping it a normal
+    number. Pre-scaling by ``2**-shift`` rounds only components whose unit value is 0 anyway.
+    """
+    shift = np.maximum(exponent - 1021, 0)
+    return shift, np.ldexp(scaled_factor, -(exponent - shift))
 
 
 _ARRAY_OPS.split_norm = _split_norm
