@@ -47,6 +47,16 @@ FLOOR_NODES = {FLOOR: 'bench_floor', FLOOR14: 'bench_floor14'}
 # The 14-service floor node also answers QuaternionToMatrix with a constant: the type's cost.
 FLOOR_TYPED = 'floor, 14 services, QuaternionToMatrix type'
 FLOORS = (FLOOR, FLOOR14, FLOOR_TYPED)
+# A do-nothing node with every quat_tools service type (floor_node --all-types): the floor of
+# each service is the same service there, same request, answered `success: true`.
+FLOOR_TYPES_NODE = 'bench_floor_types'
+
+
+def same_type_floor(service):
+    """Return the latency key of the do-nothing answer of ``service``'s type."""
+    return f'{service}@{FLOOR_TYPES_NODE}'
+
+
 # Services with the 1.2x-of-the-floor target; the others are reported without a target.
 TARGETED = ('quaternion_to_matrix', 'matrix_to_quaternion', 'quaternion_to_axis_angle',
             'axis_angle_to_quaternion', 'matrix_to_axis_angle', 'axis_angle_to_matrix',
@@ -366,17 +376,21 @@ def run(quick=False, log=print):
                                                                100_000: 3}
     results = {'handler': handler_costs(request_pools(), 200 if quick else 500)}
     log('  in-process handler costs: done')
+    # Each targeted service is timed right next to its same-type floor.
+    keys = (list(FLOORS) + [key for service in TARGETED
+                            for key in (service, same_type_floor(service))] + list(OTHERS))
     with common.quat_tools_node() as node, common.floor_node() as floor, common.floor_node(
-            '--name', FLOOR_NODES[FLOOR14], '--extra-services', '13', '--typed'):
+            '--name', FLOOR_NODES[FLOOR14], '--extra-services', '13', '--typed'), \
+            common.floor_node('--name', FLOOR_TYPES_NODE, '--all-types'):
         client = Client()
         try:
-            client.wait(list(FLOORS) + list(TARGETED) + list(OTHERS))
+            client.wait(keys)
             log(f'  nodes up (quat_tools pid {node.pid}, floor pid {floor.pid})')
             results['late_subscriber'] = late_subscriber(client)
             results['rss_idle'] = common.rss_bytes(node.pid)
             pools = request_pools()
             results['latency'], results['failures'] = latencies(
-                client, pools, rounds, per_round, log)
+                client, pools, rounds, per_round, log, keys)
             results['per_round'] = per_round
             results['sampling'] = sampling(client, node.pid, counts, repeats, log)
             results['large_lists'] = large_lists(client, repeats=2 if quick else 3, log=log)

@@ -21,7 +21,9 @@ round trips is what quat_tools itself costs. The service is ``/<name>/set_bool``
 
 Options (to find where a difference comes from): ``--name NAME`` (default bench_floor),
 ``--extra-services N`` adds N idle SetBool services (the quat_tools node has 14 services, and
-rclpy's executor rebuilds its wait set from every entity on every wake-up); ``--typed`` also
+rclpy's executor rebuilds its wait set from every entity on every wake-up); ``--all-types``
+serves every quat_tools service type under its quat_tools name, each answering
+``success: true`` and doing nothing else (the same-type floor of each service); ``--typed`` also
 serves ``~/quaternion_to_matrix`` with the quat_tools type and a constant answer, to show what
 the message type alone costs over SetBool; ``--compact N`` also serves ``~/sample_orientations``
 with the quat_tools type, answering every request with the same ready-made QuaternionArray of N
@@ -49,9 +51,14 @@ SERVICE = f'/{NODE_NAME}/set_bool'
 class FloorNode(Node):
     """Answer SetBool with ``success = data``."""
 
-    def __init__(self, name=NODE_NAME, extra_services=0, typed=False, compact=0):
+    def __init__(self, name=NODE_NAME, extra_services=0, typed=False, compact=0,
+                 all_types=False):
         super().__init__(name)
         self.create_service(SetBool, '~/set_bool', self._set_bool)
+        if all_types:
+            from quat_tools.services import SERVICE_TYPES
+            for service, srv_type in SERVICE_TYPES.items():
+                self.create_service(srv_type, '~/' + service, self._success)
         for i in range(extra_services):
             self.create_service(SetBool, f'~/idle_{i}', self._set_bool)
         if typed:
@@ -84,6 +91,11 @@ class FloorNode(Node):
         return response
 
     @staticmethod
+    def _success(request, response):
+        response.success = True
+        return response
+
+    @staticmethod
     def _set_bool(request, response):
         response.success = request.data
         return response
@@ -96,8 +108,10 @@ def main(argv=None):
     parser.add_argument('--extra-services', type=int, default=0)
     parser.add_argument('--typed', action='store_true')
     parser.add_argument('--compact', type=int, default=0)
+    parser.add_argument('--all-types', action='store_true')
     args = parser.parse_args(rclpy.utilities.remove_ros_args(argv or sys.argv)[1:])
-    spin_node(lambda: FloorNode(args.name, args.extra_services, args.typed, args.compact))
+    spin_node(lambda: FloorNode(args.name, args.extra_services, args.typed, args.compact,
+                                args.all_types))
 
 
 if __name__ == '__main__':
