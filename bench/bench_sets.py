@@ -106,6 +106,16 @@ def fill_ways(n=1_000_000, repeats=5):
             'serialization': serialization}
 
 
+def _build_and_publish(row, way, build, quats, stamp, publisher):
+    """Time ``build(quats, 'map', stamp)`` and publishing it; append to ``row['<way> ...']``."""
+    start = time.perf_counter()
+    data = build(quats, 'map', stamp)
+    built = time.perf_counter()
+    publisher.publish(data)
+    row[f'{way} build'].append(built - start)
+    row[f'{way} publish'].append(time.perf_counter() - built)
+
+
 def publish_costs(counts=(100_000, 1_000_000), repeats=5):
     """Node side: (n, 4) -> published PoseArray, numpy bytes vs message objects (in process)."""
     import rclpy
@@ -127,26 +137,13 @@ def publish_costs(counts=(100_000, 1_000_000), repeats=5):
                 start = time.perf_counter()
                 so3.sample_uniform(n, round_)
                 row['sample_uniform'].append(time.perf_counter() - start)
-                start = time.perf_counter()
-                data = messages.pose_array_cdr(quats, 'map', stamp)
-                built = time.perf_counter()
-                poses_pub.publish(data)
-                row['bytes build'].append(built - start)
-                row['bytes publish'].append(time.perf_counter() - built)
-                start = time.perf_counter()
-                data = messages.quaternion_array_cdr(quats, 'map', stamp)
-                built = time.perf_counter()
-                quats_pub.publish(data)
-                row['compact build'].append(built - start)
-                row['compact publish'].append(time.perf_counter() - built)
+                _build_and_publish(row, 'bytes', messages.pose_array_cdr, quats, stamp,
+                                   poses_pub)
+                _build_and_publish(row, 'compact', messages.quaternion_array_cdr, quats, stamp,
+                                   quats_pub)
                 if n <= 100_000 or round_ == 0:  # 10^6 objects: one sample (seconds)
-                    start = time.perf_counter()
-                    msg = messages.quats_to_pose_array(quats, 'map', stamp)
-                    built = time.perf_counter()
-                    poses_pub.publish(msg)
-                    row['objects build'].append(built - start)
-                    row['objects publish'].append(time.perf_counter() - built)
-                del data
+                    _build_and_publish(row, 'objects', messages.quats_to_pose_array, quats,
+                                       stamp, poses_pub)
             # in process: best of k, as bench_poses and the library part do
             out[n] = {key: min(values) for key, values in row.items()}
         node.destroy_node()
