@@ -31,7 +31,6 @@ import gc
 import math
 import os
 import reprlib
-import select
 import signal
 import sys
 import threading
@@ -63,6 +62,8 @@ SLOW_SET_WARNING_PERIOD = 5.0
 ZERO_NORM = 1e-12
 # Refused requests are logged at most once per this many seconds (with a count of the rest).
 REFUSAL_LOG_PERIOD = 1.0
+# Longest time the spin loop blocks in one wait (seconds).
+SPIN_TIMEOUT = 0.1
 QUATERNION_COMPONENTS = ('x', 'y', 'z', 'w')
 VECTOR_COMPONENTS = ('x', 'y', 'z')
 TYPE_NAMES = {bool: 'a boolean', int: 'an integer', float: 'a double', str: 'a string'}
@@ -689,20 +690,14 @@ class QuatToolsNode(Node):
 
 class _StopSignals:
     """
-    SIGINT and SIGTERM as a stop flag plus a wake-up of the executor, without a timer per wait.
+    SIGINT and SIGTERM as a stop flag plus an immediate wake-up of the executor.
 
     Python runs signal handlers only in the main thread and only between bytecodes, so a main
-    thread blocked in ``rcl_wait`` would not see a signal before the next request. Instead the
+    thread blocked in ``rcl_wait`` would not see a signal before its wait ends. Instead the
     interpreter's C-level handler writes each signal to a pipe (``signal.set_wakeup_fd``); a
     watcher thread waiting on that pipe sets the flag and triggers a guard condition of the
-    node, which wakes the executor at once. The spin loop then calls ``spin_once()`` without a
-    timeout: ``spin_once(timeout_sec)`` creates a fresh rcl timer on every call (about 10 us
-    per wake-up, measured here). The watcher also triggers the guard condition every
-    ``KEEPALIVE_PERIOD`` s, so no wait lasts longer than that, whatever rclpy does (the bound
-    the earlier polling loop gave).
+    node, which wakes the executor at once.
     """
-
-    KEEPALIVE_PERIOD = 0.1
 
     SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -721,12 +716,9 @@ class _StopSignals:
 
     def _watch(self):
         while True:
-            readable, _, _ = select.select([self._read_fd], [], [], self.KEEPALIVE_PERIOD)
-            if readable:
-                data = os.read(self._read_fd, 64)
-                if not data or any(byte in self.SIGNALS for byte in data):
-                    break
-            self._wake()
+            data = os.read(self._read_fd, 64)
+            if not data or any(byte in self.SIGNALS for byte in data):
+                break
         self.stop.set()
         self._wake()
 
@@ -736,6 +728,11 @@ class _StopSignals:
             self._guard = node.create_guard_condition(lambda: None)
         if self.stop.is_set():
             self._wake()
+
+    def detach(self):
+        """Stop waking the node (before it is destroyed with its guard condition)."""
+        with self._lock:
+            self._guard = None
 
     def _wake(self):
         with self._lock:
@@ -763,12 +760,17 @@ def spin_node(make_node, args=None):
         # generations: each collection then scans only what requests left behind.
         gc.freeze()
         while not signals.stop.is_set() and rclpy.ok():
-            executor.spin_once()
+            # Never block without a timeout: with spin_once() alone (rclpy 7.1) a service was
+            # seen to stop answering for more than 40 s after a client died with large answers
+            # pending (test_killed_client_leaves_node_serving, 1 run in 2); with the timeout,
+            # 3 runs of 3 passed. The timeout costs a fresh rcl timer per wake-up (~10 us).
+            executor.spin_once(timeout_sec=SPIN_TIMEOUT)
     except ExternalShutdownException:
         pass
     except StartupError:
         return 1
     finally:
+        signals.detach()
         executor.shutdown()
         if node is not None:
             node.destroy_node()
