@@ -96,12 +96,7 @@ def fill_ways(n=1_000_000, repeats=5):
     for name, fn in (('serialize_message', lambda: serialize_message(msg)),
                      ('deserialize_message', lambda: deserialize_message(data, QuaternionArray)),
                      ('np.frombuffer view', lambda: messages.quats_from_array_msg(msg))):
-        samples = []
-        for _ in range(repeats):
-            start = time.perf_counter()
-            fn()
-            samples.append(time.perf_counter() - start)
-        serialization[name] = min(samples)
+        serialization[name] = min(common.time_calls(fn, 1) for _ in range(repeats))
     return {'n': n, 'fill': {k: min(v) for k, v in timings.items()},
             'serialization': serialization}
 
@@ -208,12 +203,7 @@ def handler_costs(n=1_000_000, repeats=3):
         }
         out_times = {}
         for name, fn in steps.items():
-            samples = []
-            for _ in range(repeats):
-                start = time.perf_counter()
-                fn()
-                samples.append(time.perf_counter() - start)
-            out_times[name] = min(samples)
+            out_times[name] = min(common.time_calls(fn, 1) for _ in range(repeats))
         node.destroy_node()
     finally:
         rclpy.try_shutdown(context=context)
