@@ -21,6 +21,8 @@ can never disagree. Names are private to the node: ``~/quaternion_to_matrix`` is
 ``/quat_tools/quaternion_to_matrix`` for the default node name.
 """
 
+import math
+
 from quat_tools_interfaces import srv
 from rclpy.qos import (
     DurabilityPolicy, HistoryPolicy, QoSPolicyKind, QoSProfile, ReliabilityPolicy)
@@ -50,6 +52,34 @@ COMPACT_RESPONSES = {
     'sample_orientations': 'quaternions',
     'interpolate_orientations': 'orientations_array',
 }
+
+
+
+def _list_size(field, array_field):
+    """Return the size of a request with a list of orientations or its compact alternative."""
+    return lambda request: len(getattr(request, field)) + len(
+        getattr(request, array_field).xyzw) // 4
+
+
+def _path_size(request):
+    """Return the points of an interpolation (for max_step_angle: its most, for a pi turn)."""
+    if request.steps > 0:
+        return request.steps + 1
+    step = request.max_step_angle
+    return math.pi / step if step > 0.0 else 1
+
+
+# Services whose work grows with the request: name -> the request's size in orientations (asked
+# for or given). Requests of LARGE_REQUEST_SIZE or more are answered by the node's worker threads
+# (quat_tools.large_requests), never in its dispatch loop, so they do not delay small requests.
+REQUEST_SIZES = {
+    'sample_orientations': lambda request: request.count,
+    'interpolate_orientations': _path_size,
+    'compose_orientations': _list_size('orientations', 'orientations_array'),
+    'average_orientations': _list_size('orientations', 'orientations_array'),
+    'nearest_orientation': _list_size('candidates', 'candidates_array'),
+}
+LARGE_REQUEST_SIZE = 1000
 
 SAMPLES_TOPIC = 'sampled_orientations'
 
