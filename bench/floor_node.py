@@ -15,9 +15,10 @@
 """
 The rclpy floor: a node serving ``std_srvs/SetBool`` and doing nothing else.
 
-Started by the benchmarks as a child process, exactly like the quat_tools node (same domain,
-a ``SingleThreadedExecutor`` as ``rclpy.spin`` uses), so that the difference between the two
-round trips is what quat_tools itself costs. The service is ``/<name>/set_bool``.
+Started by the benchmarks as a child process like the quat_tools node (same domain), and spun
+by rclpy's stock executor, ``rclpy.spin`` (a ``SingleThreadedExecutor``): the reference that
+the quat_tools node's own dispatch loop is measured against. The service is
+``/<name>/set_bool``.
 
 Options (to find where a difference comes from): ``--name NAME`` (default bench_floor),
 ``--extra-services N`` adds N idle SetBool services (the quat_tools node has 14 services, and
@@ -39,7 +40,8 @@ import sys
 
 import numpy as np
 
-from quat_tools.node import spin_node
+import rclpy
+from rclpy.executors import ExternalShutdownException
 import rclpy.utilities
 from rclpy.node import Node
 from std_srvs.srv import SetBool
@@ -101,6 +103,19 @@ class FloorNode(Node):
         return response
 
 
+def spin_stock(make_node):
+    """Spin ``make_node()`` with ``rclpy.spin`` until SIGINT or SIGTERM (rclpy's handlers)."""
+    rclpy.init()
+    node = make_node()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
 def main(argv=None):
     """Serve until SIGINT or shutdown."""
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
@@ -110,7 +125,7 @@ def main(argv=None):
     parser.add_argument('--compact', type=int, default=0)
     parser.add_argument('--all-types', action='store_true')
     args = parser.parse_args(rclpy.utilities.remove_ros_args(argv or sys.argv)[1:])
-    spin_node(lambda: FloorNode(args.name, args.extra_services, args.typed, args.compact,
+    spin_stock(lambda: FloorNode(args.name, args.extra_services, args.typed, args.compact,
                                 args.all_types))
 
 
