@@ -39,7 +39,7 @@ import sys
 
 import numpy as np
 
-from quat_tools.node import spin_node
+from quat_tools.spin import spin_node
 import rclpy.utilities
 from rclpy.node import Node
 from std_srvs.srv import SetBool

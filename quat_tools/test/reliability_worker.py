@@ -454,7 +454,7 @@ def extreme_case(rng):
     """
     Return a request with extreme but finite values, and the check of its answer.
 
-    Quaternions of norm < 1e-12 are refused as zero (node.ZERO_NORM); just above they are
+    Quaternions of norm < 1e-12 are refused as zero (request_fields.ZERO_NORM); just above they are
     normalized. Everything else must succeed and be right.
     """
     q = unit_quaternion(rng)

@@ -15,8 +15,9 @@
 """
 Refused requests are logged at most once per second, and the lines count the ones left out.
 
-First :class:`quat_tools.node.RefusalLog` on its own with a hand-driven clock, then a real node:
-a burst of bad requests, and the node's log lines plus their "and N more" add up to the burst.
+First :class:`quat_tools.refusal_log.RefusalLog` on its own with a hand-driven clock, then a
+real node: a burst of bad requests, and the node's log lines plus their "and N more" add up to
+the burst.
 """
 
 import math
@@ -27,7 +28,7 @@ from geometry_msgs.msg import Quaternion
 from node_harness import NodeProcess
 import pytest
 from quat_tools.client import ServiceCaller
-from quat_tools.node import RefusalLog
+from quat_tools.refusal_log import RefusalLog
 import rclpy
 
 MORE = re.compile(r' \(and (\d+) more refusals in the last (\d+\.\d) s\)$')

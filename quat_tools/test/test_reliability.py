@@ -50,7 +50,7 @@ from scipy.spatial.transform import Rotation
 WORKER = str(Path(__file__).with_name('reliability_worker.py'))
 NODE_NAME = '/quat_tools'
 MAX_COUNT = rw.DEFAULT_MAX_COUNT
-HARD_LIMIT = 1_000_000  # node.MAX_SAMPLE_COUNT_LIMIT, restated: the test must be able to fail
+HARD_LIMIT = 1_000_000  # parameters.MAX_SAMPLE_COUNT_LIMIT restated: the test must be able to fail
 FIGURES = {}
 MB = 1024.0 * 1024.0
 

@@ -1,0 +1,156 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The node's parameters: their defaults and descriptors, the values as one object, start-up checks.
+
+:data:`PARAMETERS` is the one table of names, defaults and ``ParameterDescriptor`` ranges
+(``config/quat_tools.yaml`` holds the same defaults for users). :class:`Settings` holds the values,
+read once per change instead of once per request, with the cross checks of
+:meth:`Settings.problems`. :func:`declare_parameters` declares every parameter on a node and
+describes each refused start-up value (its value, its type if wrong, what is allowed), so that the
+node can stop with one line naming all of them (:class:`StartupError`).
+"""
+
+from dataclasses import dataclass
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.exceptions import ParameterException
+
+SAMPLING_METHODS = ('random', 'super_fibonacci')
+MAX_SAMPLE_COUNT_LIMIT = 1_000_000
+MAX_COMPACT_COUNT_LIMIT = 10_000_000
+TYPE_NAMES = {bool: 'a boolean', int: 'an integer', float: 'a double', str: 'a string'}
+
+
+def _integer(description, low, high):
+    return ParameterDescriptor(description=description, integer_range=[
+        IntegerRange(from_value=low, to_value=high, step=1)])
+
+
+def _floating(description, low, high):
+    return ParameterDescriptor(description=description, floating_point_range=[
+        FloatingPointRange(from_value=low, to_value=high, step=0.0)])
+
+
+# name -> (default, descriptor). config/quat_tools.yaml holds the same defaults for users.
+PARAMETERS = {
+    'frame_id': ('map', ParameterDescriptor(
+        description='header.frame_id of every PoseArray (non-empty)')),
+    'sample_count': (1000, _integer(
+        'Orientations in the start-up and periodic PoseArray (<= max_sample_count)',
+        1, MAX_SAMPLE_COUNT_LIMIT)),
+    'sampling_method': ('random', ParameterDescriptor(
+        description="Method of the start-up and periodic PoseArray: 'random' or "
+                    "'super_fibonacci'")),
+    'seed': (-1, ParameterDescriptor(
+        description='>= 0 seeds the random stream of the topic; < 0 uses fresh entropy')),
+    'publish_period': (0.0, _floating(
+        'Seconds between fresh PoseArray publications; 0 = only at start-up and on request',
+        0.0, 86400.0)),
+    'max_sample_count': (100_000, _integer(
+        'Largest count of a SampleOrientations request, sample_count, and any list in a '
+        'request', 1, MAX_SAMPLE_COUNT_LIMIT)),
+    'max_compact_count': (1_000_000, _integer(
+        'Largest number of orientations in a compact (QuaternionArray) request or response',
+        1, MAX_COMPACT_COUNT_LIMIT)),
+    'matrix_tolerance': (1e-3, _floating(
+        'Largest |R^T R - I| entry accepted from an input matrix unless project_to_nearest',
+        0.0, 1.0)),
+    'quaternion_norm_tolerance': (1e-6, _floating(
+        'An input quaternion whose norm is off 1 by more than this is noted as normalized',
+        0.0, 1.0)),
+}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The node's parameter values, read once per change instead of once per request."""
+
+    frame_id: str
+    sample_count: int
+    sampling_method: str
+    seed: int
+    publish_period: float
+    max_sample_count: int
+    max_compact_count: int
+    matrix_tolerance: float
+    quaternion_norm_tolerance: float
+
+    def problems(self):
+        """Return what is wrong with these values, or an empty list."""
+        found = []
+        if not self.frame_id:
+            found.append("frame_id '' must not be empty")
+        if self.sampling_method not in SAMPLING_METHODS:
+            found.append(f'sampling_method {self.sampling_method!r} is not one of '
+                         f'{", ".join(SAMPLING_METHODS)}')
+        if self.sample_count > self.max_sample_count:
+            found.append(f'sample_count {self.sample_count} exceeds max_sample_count '
+                         f'{self.max_sample_count}')
+        return found
+
+
+def _number(value):
+    return f'{value:g}' if isinstance(value, float) else str(value)
+
+
+def _allowed(default, descriptor):
+    """Say what a parameter accepts: its default's type and its descriptor's range."""
+    kind = TYPE_NAMES[type(default)]
+    for limits in (*descriptor.integer_range, *descriptor.floating_point_range):
+        return f'{kind} in {_number(limits.from_value)} .. {_number(limits.to_value)}'
+    return kind
+
+
+def _refused_start_up_value(name, given, default, descriptor):
+    """Describe a refused start-up value: the value, its type if wrong, what is allowed."""
+    text = f'{name} {given!r}'
+    if type(given) is not type(default):
+        text += f' ({TYPE_NAMES.get(type(given), "an array")})'
+    text += f' is not {_allowed(default, descriptor)}'
+    if isinstance(default, float) and type(given) is int:
+        text += f' (write {float(given)!r})'
+    return text
+
+
+class StartupError(Exception):
+    """The node cannot start with its parameters; the message names every bad one, on one line."""
+
+
+def declare_parameters(node):
+    """Declare every parameter of :data:`PARAMETERS` on ``node``; return the refused values."""
+    return [problem for name, (default, descriptor) in PARAMETERS.items()
+            if (problem := _declare(node, name, default, descriptor))]
+
+
+def _declare(node, name, default, descriptor):
+    """Declare a parameter; return what is wrong with its start-up value, or None."""
+    try:
+        node.declare_parameter(name, default, descriptor)
+        return None
+    except ParameterException:  # a --params-file / -p value of the wrong type or range
+        pass
+    # rclpy keeps those values in _parameter_overrides (there is no public getter). Declare
+    # the default instead, so that the other parameters are still checked.
+    given = node._parameter_overrides[name].value
+    node.declare_parameter(name, default, descriptor, ignore_override=True)
+    return _refused_start_up_value(name, given, default, descriptor)
+
+
+def read_settings(node, overrides):
+    """Return the node's :class:`Settings`, with ``overrides`` (name -> value) in place."""
+    values = {name: node.get_parameter(name).value for name in PARAMETERS}
+    values.update(overrides)
+    return Settings(**values)

@@ -1,0 +1,217 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Request fields -> validated numpy values, and the refusal messages that name the field.
+
+Every refusal of a request is a ``ValueError`` whose message names the request's own field and
+element (`` `orientations[1]` has z = nan ``, `` `matrix[4]` ``, `` `candidates_array.xyzw[13]` ``)
+and says what was wrong and by how much; :func:`as_fields` maps a ``so3`` argument name to the
+field for what only the library checks. :class:`RequestFields` reads the fields that depend on the
+node's parameters (tolerances and list limits) and adds notes such as "normalized".
+"""
+
+from contextlib import contextmanager
+import math
+import reprlib
+
+import numpy as np
+
+from quat_tools import messages, so3
+
+# Quaternions shorter than this are refused as zero: their direction is noise, not intent.
+ZERO_NORM = 1e-12
+QUATERNION_COMPONENTS = ('x', 'y', 'z', 'w')
+VECTOR_COMPONENTS = ('x', 'y', 'z')
+
+
+def check_finite(values, field, components=None):
+    """
+    Refuse NaN and inf in a request field, naming the first bad element and its value.
+
+    ``values`` has the field's shape: () for a number, (k,) for a message or an array field,
+    (n, k) for a list of messages; ``components`` names the k members of a message (x, y, ...).
+    """
+    if type(values) is float and math.isfinite(values):
+        return
+    values = np.asarray(values, dtype=float)
+    bad = ~np.isfinite(values)
+    if not bad.any():
+        return
+    index = tuple(int(i) for i in np.argwhere(bad)[0])
+    value = float(values[index])
+    if components is None:
+        name = field + ''.join(f'[{i}]' for i in index)
+        raise ValueError(f'`{name}` is {value!r}; give finite numbers')
+    name = field + ''.join(f'[{i}]' for i in index[:-1])
+    raise ValueError(f'`{name}` has {components[index[-1]]} = {value!r}; give finite numbers')
+
+
+@contextmanager
+def as_fields(**fields):
+    """Let a ``so3`` ValueError name request fields instead of arguments (``R='matrix'``)."""
+    try:
+        yield
+    except ValueError as error:
+        text = str(error)
+        for argument, field in fields.items():
+            text = text.replace(f'`{argument}`', f'`{field}`')
+        raise ValueError(text) from None
+
+
+class RequestFields:
+    """
+    Read a request's fields against the node's :class:`~quat_tools.parameters.Settings`.
+
+    ``settings`` is replaced by the node whenever its parameters change.
+    """
+
+    def __init__(self, settings):
+        """Read fields against ``settings`` (tolerances and list limits)."""
+        self.settings = settings
+
+    def quaternion(self, msg, field, notes):
+        """Return the unit quaternion of a message field, noting a normalization."""
+        unit, norm = self._normalized(messages.quat_tuple_from_msg(msg), field)
+        if abs(norm - 1.0) > self.settings.quaternion_norm_tolerance:
+            notes.append(f'`{field}` had norm {norm:.9g}; normalized')
+        return unit
+
+    def orientations(self, request, list_field, array_field, notes, unit=True):
+        """
+        Return the unit quaternions of a list field or of its compact alternative, (n, 4).
+
+        The list (``geometry_msgs/Quaternion[]``, at most max_sample_count) and the
+        ``QuaternionArray`` (at most max_compact_count) are alternatives: giving both is refused.
+        With ``unit=False`` the rows are validated and noted the same way but returned as given,
+        for so3 functions that normalize them anyway.
+        """
+        listed, packed = getattr(request, list_field), getattr(request, array_field).xyzw
+        if len(packed) and len(listed):
+            raise ValueError(f'give `{list_field}` ({len(listed)} orientations) or '
+                             f'`{array_field}` ({len(packed)} values), not both')
+        if not len(packed):
+            self._check_length(list_field, len(listed))
+            return self._unit_rows(messages.quats_from_msgs(listed), list_field, notes,
+                                   unit=unit)
+        if len(packed) % 4:
+            raise ValueError(f'`{array_field}.xyzw` has {len(packed)} values, not a multiple '
+                             f'of 4 (rows x, y, z, w); {len(packed) % 4} left over')
+        self._check_length(array_field, len(packed) // 4, 'max_compact_count')
+        return self._unit_rows(messages.quats_from_array_msg(getattr(request, array_field)),
+                               array_field, notes, packed=True, unit=unit)
+
+    def _unit_rows(self, quats, field, notes, packed=False, unit=True):
+        """Return the rows (n, 4) normalized (or as given), noting those that were not unit."""
+        if unit:
+            quats, norm = self._normalized(quats, field, packed)
+        else:
+            norm = self._row_norms(quats, field, packed)
+        off = np.abs(norm - 1.0) > self.settings.quaternion_norm_tolerance
+        if off.any():
+            notes.append(f'{np.count_nonzero(off)} of {len(quats)} `{field}` were not unit '
+                         f'(norms {norm.min():.9g} .. {norm.max():.9g}); normalized')
+        return quats
+
+    def _row_norms(self, quats, field, packed=False):
+        """
+        Return the norms of rows (n, 4), refusing the rows :meth:`_normalized` refuses.
+
+        The plain ``sqrt(sum of squares)`` (what so3 computes for finite, not extreme rows) in
+        one pass, without the unit rows; anything else (non-finite, zero, extreme magnitudes)
+        goes through :meth:`_normalized` for its checks and messages.
+        """
+        norm = np.sqrt(np.einsum('ij,ij->i', quats, quats))
+        if norm.min() >= ZERO_NORM and norm.max() < math.inf:  # False for NaN
+            return norm
+        return self._normalized(quats, field, packed)[1]
+
+    @staticmethod
+    def _normalized(quats, field, packed=False):
+        """
+        Return (unit quaternions, norms); refuse non-finite and zero (norm < ZERO_NORM) ones.
+
+        A refusal names the element: `quaternion` has x = nan, `orientations[3]` is a zero
+        quaternion; with ``packed`` (rows of a QuaternionArray) `field.xyzw[13]` is nan,
+        `field.xyzw[12:16]` is a zero quaternion.
+        """
+        if type(quats) is tuple:
+            # One message's (x, y, z, w): finite and not zero (a finite sum of squares of at
+            # least ZERO_NORM^2, NaN fails it) is the common case, checked without arrays.
+            # Anything else gets the checks below and their messages.
+            norm2 = sum(v * v for v in quats)
+            if ZERO_NORM ** 2 <= norm2 < math.inf:
+                return so3.normalize(quats, return_norm=True)
+        values = np.asarray(quats, dtype=float)
+        if packed:  # the rows of a QuaternionArray: name the values of its flat `xyzw`
+            check_finite(values.reshape(-1), field + '.xyzw')
+        else:
+            check_finite(values, field, QUATERNION_COMPONENTS)
+        with np.errstate(over='ignore', under='ignore'):  # huge: not zero; tiny: zero anyway
+            zero = np.sum(values * values, axis=-1) < ZERO_NORM ** 2
+        if zero.any():
+            index = tuple(int(i) for i in np.argwhere(zero)[0])
+            if packed:
+                name = f'{field}.xyzw[{4 * index[0]}:{4 * index[0] + 4}]'
+            else:
+                name = field + ''.join(f'[{i}]' for i in index)
+            raise ValueError(f'`{name}` is a zero quaternion: norm '
+                             f'{float(np.linalg.norm(values[index])):.3g} < {ZERO_NORM:g}')
+        return so3.normalize(quats, return_norm=True)
+
+    def _check_length(self, field, length, limit='max_sample_count'):
+        if length == 0:
+            raise ValueError(f'`{field}` is empty; give at least one orientation')
+        if length > getattr(self.settings, limit):
+            raise ValueError(f'`{field}` has {length} elements, more than {limit} '
+                             f'{getattr(self.settings, limit)}')
+
+    def matrix(self, request, response, notes):
+        """Return the quaternion of a request's matrix, filling orthogonality_error."""
+        check_finite(request.matrix, 'matrix')
+        with as_fields(R='matrix'):
+            quat, error = so3.matrix_to_quat(
+                messages.matrix_from_msg(request.matrix),
+                tolerance=self.settings.matrix_tolerance,
+                project=request.project_to_nearest, return_error=True)
+        response.orthogonality_error = float(error)
+        if error > self.settings.matrix_tolerance:
+            notes.append(f'orthogonality error {float(error):.3g} > matrix_tolerance '
+                         f'{self.settings.matrix_tolerance:g}; used the nearest rotation')
+        return quat
+
+    @staticmethod
+    def axis_angle(request):
+        axis, angle = messages.vector_from_msg(request.axis), request.angle
+        check_finite(axis, 'axis', VECTOR_COMPONENTS)
+        check_finite(angle, 'angle')
+        return so3.axis_angle_to_quat(axis, angle)  # its arguments are named as the fields
+
+    @staticmethod
+    def axes(request):
+        axes = request.axes or 'sxyz'
+        if axes not in so3.EULER_AXES:
+            raise ValueError(f'`axes` {reprlib.repr(axes)} is unknown; use one of '
+                             f'{", ".join(so3.EULER_AXES)} (empty = sxyz)')
+        return axes
+
+    @staticmethod
+    def count_limit(compact):
+        """Return the name of the parameter that limits a response's length."""
+        return 'max_compact_count' if compact else 'max_sample_count'
+
+    def check_count(self, field, count, limit='max_sample_count'):
+        if count < 1 or count > getattr(self.settings, limit):
+            raise ValueError(f'`{field}` must be in 1 .. {limit} '
+                             f'{getattr(self.settings, limit)}, got {count}')

@@ -1,0 +1,126 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The node's life cycle in a process: rclpy start-up, the spin loop, stop signals, exit codes.
+
+:func:`spin_node` creates a node, spins it until SIGINT, SIGTERM or an external shutdown, and
+returns the exit code (1 for a :class:`~quat_tools.parameters.StartupError`). The signals reach
+the loop at once through :class:`_StopSignals` (a wake-up pipe and a guard condition), and no
+wait lasts longer than :data:`SPIN_TIMEOUT`.
+"""
+
+import gc
+import os
+import signal
+import threading
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
+
+from quat_tools.parameters import StartupError
+
+# Longest time the spin loop blocks in one wait (seconds).
+SPIN_TIMEOUT = 0.1
+
+
+class _StopSignals:
+    """
+    SIGINT and SIGTERM as a stop flag plus an immediate wake-up of the executor.
+
+    Python runs signal handlers only in the main thread and only between bytecodes, so a main
+    thread blocked in ``rcl_wait`` would not see a signal before its wait ends. Instead the
+    interpreter's C-level handler writes each signal to a pipe (``signal.set_wakeup_fd``); a
+    watcher thread waiting on that pipe sets the flag and triggers a guard condition of the
+    node, which wakes the executor at once.
+    """
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self):
+        """Install the handlers and start the watcher (call from the main thread)."""
+        self.stop = threading.Event()
+        self._guard = None
+        self._lock = threading.Lock()
+        self._read_fd, write_fd = os.pipe()
+        os.set_blocking(write_fd, False)
+        self._write_fd = write_fd
+        for stop_signal in self.SIGNALS:
+            signal.signal(stop_signal, lambda *_: None)  # the pipe carries the signal
+        signal.set_wakeup_fd(write_fd, warn_on_full_buffer=False)
+        threading.Thread(target=self._watch, name='stop_signals', daemon=True).start()
+
+    def _watch(self):
+        while True:
+            data = os.read(self._read_fd, 64)
+            if not data or any(byte in self.SIGNALS for byte in data):
+                break
+        self.stop.set()
+        self._wake()
+
+    def attach(self, node):
+        """Create the guard condition on `node` that wakes its executor on a stop signal."""
+        with self._lock:
+            self._guard = node.create_guard_condition(lambda: None)
+        if self.stop.is_set():
+            self._wake()
+
+    def detach(self):
+        """Stop waking the node (before it is destroyed with its guard condition)."""
+        with self._lock:
+            self._guard = None
+
+    def _wake(self):
+        with self._lock:
+            if self._guard is not None:
+                self._guard.trigger()
+
+
+def spin_node(make_node, args=None):
+    """
+    Create the node ``make_node()`` and spin it until SIGINT, SIGTERM or external shutdown.
+
+    rclpy 7.1's own SIGTERM handling was seen to miss a signal now and then (the process kept
+    spinning), so the node handles the signals itself (:class:`_StopSignals`). Return the exit
+    code: 0 after a stop, 1 if the node raised :class:`StartupError` (it has logged why).
+    """
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    signals = _StopSignals()
+    node = None
+    executor = SingleThreadedExecutor()
+    try:
+        node = make_node()
+        signals.attach(node)
+        executor.add_node(node)
+        # Move everything start-up made (modules, types, the node) out of the collector's
+        # generations: each collection then scans only what requests left behind.
+        gc.freeze()
+        while not signals.stop.is_set() and rclpy.ok():
+            # Never block without a timeout: with spin_once() alone (rclpy 7.1) a service was
+            # seen to stop answering for more than 40 s after a client died with large answers
+            # pending (test_killed_client_leaves_node_serving, 1 run in 2); with the timeout,
+            # 3 runs of 3 passed. The timeout costs a fresh rcl timer per wake-up (~10 us).
+            executor.spin_once(timeout_sec=SPIN_TIMEOUT)
+    except ExternalShutdownException:
+        pass
+    except StartupError:
+        return 1
+    finally:
+        signals.detach()
+        executor.shutdown()
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
