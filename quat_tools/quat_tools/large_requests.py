@@ -26,6 +26,7 @@ is busy and names the limit, so memory stays bounded however many arrive togethe
 
 from collections import deque
 import threading
+import time
 
 
 class LargeRequests:
@@ -87,15 +88,16 @@ class LargeRequests:
         with self._wake:
             return self._held
 
-    def close(self, timeout=5.0):
-        """Let the threads finish the requests they run; drop the waiting ones; join."""
+    def close(self, timeout=1.0):
+        """Drop the waiting requests; give the running ones up to ``timeout`` s in all."""
         with self._wake:
             self._stopping = True
             self._held -= len(self._waiting)
             self._waiting.clear()
             self._wake.notify_all()
+        deadline = time.monotonic() + timeout
         for thread in self._threads:
-            thread.join(timeout)
+            thread.join(max(0.0, deadline - time.monotonic()))
 
     def _run(self):
         while True:

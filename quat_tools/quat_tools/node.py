@@ -38,14 +38,16 @@ from quat_tools_interfaces.msg import QuaternionArray
 from rcl_interfaces.msg import SetParametersResult
 
 from quat_tools import messages, so3
+from quat_tools.large_requests import LargeRequests
 from quat_tools.parameters import (
     declare_parameters, PARAMETERS, read_settings, SAMPLING_METHODS, StartupError)
 from quat_tools.publication import SetPublisher
 from quat_tools.refusal_log import RefusalLog
 from quat_tools.request_fields import as_fields, check_finite, RequestFields
 from quat_tools.services import (
-    QOS_OVERRIDE_CHOICES, QOS_OVERRIDES, QUATERNIONS_QOS, QUATERNIONS_TOPIC, SAMPLES_QOS,
-    SAMPLES_TOPIC, SERVICE_TYPES)
+    LARGE_REQUEST_LIMIT, LARGE_REQUEST_SIZE, LARGE_REQUEST_THREADS, QOS_OVERRIDE_CHOICES,
+    QOS_OVERRIDES, QUATERNIONS_QOS, QUATERNIONS_TOPIC, REQUEST_SIZES, SAMPLES_QOS, SAMPLES_TOPIC,
+    SERVICE_TYPES)
 from quat_tools.spin import spin_node
 
 # Shortest time between two warnings that publish_period is shorter than a set's build (s).
@@ -84,9 +86,14 @@ class QuatToolsNode(Node):
         self._sets = SetPublisher(self._samples_publisher, self._quaternions_publisher,
                                   self._configured_set, self.get_logger().error)
         # The handler of service `name` is the method `_name`.
+        self._service_names = {}
         for name, srv_type in SERVICE_TYPES.items():
-            self.create_service(
+            service = self.create_service(
                 srv_type, '~/' + name, self._serve(name, srv_type, getattr(self, '_' + name)))
+            self._service_names[service] = name
+        self._large_requests = LargeRequests(
+            LARGE_REQUEST_THREADS, LARGE_REQUEST_LIMIT, self._large_request_test, self._busy,
+            self.get_logger().error)
 
         self._sets.publish(*self._configured_set())
         self._restart_timer()
@@ -97,9 +104,23 @@ class QuatToolsNode(Node):
             f'{self._describe_settings()}')
 
     def destroy_node(self):
-        """Stop the publication worker, then destroy the node."""
+        """Stop the large-request threads and the publication worker, then destroy the node."""
+        self._large_requests.close()
         self._sets.close()
         return super().destroy_node()
+
+    def offload(self, service):
+        """Return how the dispatch loop hands large requests of ``service`` to the threads."""
+        return self._large_requests.offload(service)
+
+    def _large_request_test(self, service):
+        size = REQUEST_SIZES.get(self._service_names.get(service))
+        if size is None:
+            return None
+        return lambda request: size(request) >= LARGE_REQUEST_SIZE
+
+    def _busy(self, service, text):
+        return self._reject(service.srv_type, self._service_names[service], text)
 
     # ---------------------------------------------------------------- the one request wrapper
 

@@ -80,6 +80,10 @@ REQUEST_SIZES = {
     'nearest_orientation': _list_size('candidates', 'candidates_array'),
 }
 LARGE_REQUEST_SIZE = 1000
+# Worker threads for those, and how many large requests the node holds at once (running or
+# waiting for a thread); one more is refused at once as busy, so memory stays bounded.
+LARGE_REQUEST_THREADS = 2
+LARGE_REQUEST_LIMIT = 4
 
 SAMPLES_TOPIC = 'sampled_orientations'
 

@@ -16,9 +16,13 @@
 The node's life cycle in a process: rclpy start-up, the spin loop, stop signals, exit codes.
 
 :func:`spin_node` creates a node, spins it until SIGINT, SIGTERM or an external shutdown, and
-returns the exit code (1 for a :class:`~quat_tools.parameters.StartupError`). The signals reach
-the loop at once through :class:`_StopSignals` (a wake-up pipe and a guard condition), and no
-wait lasts longer than :data:`SPIN_TIMEOUT`.
+returns the exit code (1 for a :class:`~quat_tools.parameters.StartupError`). The loop is
+:class:`~quat_tools.dispatch.DispatchExecutor`, which hands the node's large requests to its
+worker threads (``node.offload``); ``QUAT_TOOLS_EXECUTOR=stock`` in the environment selects
+rclpy's ``SingleThreadedExecutor`` instead, every request in the loop (the path before, for
+benchmarks that measure both). The signals reach the loop at once through
+:class:`_StopSignals` (a wake-up pipe and a guard condition), and no wait lasts longer than
+:data:`SPIN_TIMEOUT`, read at every wait.
 """
 
 import gc
@@ -30,10 +34,14 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
+from quat_tools.dispatch import DispatchExecutor
 from quat_tools.parameters import StartupError
 
 # Longest time the spin loop blocks in one wait (seconds).
 SPIN_TIMEOUT = 0.1
+# The environment variable that selects the loop: 'dispatch' (the default) or 'stock'.
+EXECUTOR_VARIABLE = 'QUAT_TOOLS_EXECUTOR'
+EXECUTORS = ('dispatch', 'stock')
 
 
 class _StopSignals:
@@ -96,13 +104,19 @@ def spin_node(make_node, args=None):
     spinning), so the node handles the signals itself (:class:`_StopSignals`). Return the exit
     code: 0 after a stop, 1 if the node raised :class:`StartupError` (it has logged why).
     """
+    choice = os.environ.get(EXECUTOR_VARIABLE) or EXECUTORS[0]
+    if choice not in EXECUTORS:
+        raise SystemExit(f'{EXECUTOR_VARIABLE}={choice!r} is not one of {", ".join(EXECUTORS)}')
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     signals = _StopSignals()
-    node = None
-    executor = SingleThreadedExecutor()
+    node = executor = None
     try:
         node = make_node()
         signals.attach(node)
+        if choice == 'stock':
+            executor = SingleThreadedExecutor()
+        else:
+            executor = DispatchExecutor(offload=getattr(node, 'offload', None))
         executor.add_node(node)
         # Move everything start-up made (modules, types, the node) out of the collector's
         # generations: each collection then scans only what requests left behind.
@@ -111,7 +125,8 @@ def spin_node(make_node, args=None):
             # Never block without a timeout: with spin_once() alone (rclpy 7.1) a service was
             # seen to stop answering for more than 40 s after a client died with large answers
             # pending (test_killed_client_leaves_node_serving, 1 run in 2); with the timeout,
-            # 3 runs of 3 passed. The timeout costs a fresh rcl timer per wake-up (~10 us).
+            # 3 runs of 3 passed. (rclpy's executor makes an rcl timer per wait for it, ~10 us;
+            # the dispatch loop passes it to rcl_wait.)
             executor.spin_once(timeout_sec=SPIN_TIMEOUT)
     except ExternalShutdownException:
         pass
@@ -119,7 +134,8 @@ def spin_node(make_node, args=None):
         return 1
     finally:
         signals.detach()
-        executor.shutdown()
+        if executor is not None:
+            executor.shutdown()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
