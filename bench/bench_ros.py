@@ -57,7 +57,9 @@ def same_type_floor(service):
     return f'{service}@{FLOOR_TYPES_NODE}'
 
 
-# Services with the 1.2x-of-the-floor target; the others are reported without a target.
+# Services with a target (issue 18: p50 <= 0.9x their same-type floor, a do-nothing node on
+# rclpy's stock executor); the others are reported without a target.
+TARGET_RATIO = 0.9
 TARGETED = ('quaternion_to_matrix', 'matrix_to_quaternion', 'quaternion_to_axis_angle',
             'axis_angle_to_quaternion', 'matrix_to_axis_angle', 'axis_angle_to_matrix',
             'quaternion_to_euler', 'euler_to_quaternion', 'compose_orientations',

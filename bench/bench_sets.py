@@ -292,8 +292,8 @@ def nearest_compact(client, count=1_000_000, repeats=5):
     return ours, floor
 
 
-def _small_calls_worker(server, duration, ready, go, results):
-    """Call quaternion_to_matrix in a loop for `duration` s; report latencies and errors."""
+def _small_calls_worker(server, duration, ready, go, results, period=0.0):
+    """Call quaternion_to_matrix for `duration` s, every `period` s (0: back to back)."""
     import bench_ros
     client = bench_ros.Client(f'bench_small_{multiprocessing.current_process().pid}')
     try:
@@ -310,7 +310,8 @@ def _small_calls_worker(server, duration, ready, go, results):
         ready.put(True)
         go.wait(60.0)
         latencies, wrong = [], 0
-        end = time.perf_counter() + duration
+        next_call = time.perf_counter()
+        end = next_call + duration
         i = 0
         while time.perf_counter() < end:
             response, seconds = client.call(key, requests[i % 64], timeout=20.0)
@@ -319,6 +320,9 @@ def _small_calls_worker(server, duration, ready, go, results):
                 wrong += 1
             latencies.append(seconds)
             i += 1
+            if period:
+                next_call += period
+                time.sleep(max(0.0, next_call - time.perf_counter()))
         results.put({'latencies': latencies, 'wrong': wrong})
     except Exception as error:  # noqa: B902 - report instead of hanging the parent
         ready.put(False)
@@ -327,11 +331,12 @@ def _small_calls_worker(server, duration, ready, go, results):
         client.close()
 
 
-def _with_small_calls(server, duration, during):
+def _with_small_calls(server, duration, during, period=0.0):
     """Run the small-calls worker for `duration` s while `during()` runs here; return both."""
     ctx = multiprocessing.get_context('spawn')
     ready, results, go = ctx.Queue(), ctx.Queue(), ctx.Event()
-    worker = ctx.Process(target=_small_calls_worker, args=(server, duration, ready, go, results))
+    worker = ctx.Process(target=_small_calls_worker,
+                         args=(server, duration, ready, go, results, period))
     worker.start()
     try:
         assert ready.get(timeout=60.0), results.get(timeout=5.0)
@@ -356,6 +361,84 @@ def small_during_large(client, duration):
     idle, _ = _with_small_calls(NODE_NAME, min(duration, 3.0), lambda s: time.sleep(s))
     busy, large_times = _with_small_calls(NODE_NAME, duration, large)
     return {'idle': idle, 'busy': busy, 'large': large_times}
+
+
+# Issue 18: the node on each loop, started side by side, each measured in turn in one run.
+HOL_NODES = {'stock': 'bench_hol_stock', 'dispatch': 'bench_hol_dispatch'}
+HOL_PERIOD = 0.02  # the small client calls every 20 ms
+
+
+def _large_stream(client, server, seconds, nearest_request, expected_index):
+    """Alternate compact sample_orientations 10^6 and nearest over 10^6 for `seconds`."""
+    from quat_tools.services import SERVICE_TYPES
+    sample = SERVICE_TYPES['sample_orientations'].Request(count=1_000_000, compact=True, seed=4)
+    done = {'sample_orientations': 0, 'nearest_orientation': 0}
+    failed = []
+    start = time.perf_counter()
+    end = start + seconds
+    while time.perf_counter() < end:
+        response, _ = client.call(f'sample_orientations@{server}', sample, timeout=120.0)
+        if response.success and len(response.quaternions.xyzw) == 4_000_000:
+            done['sample_orientations'] += 1
+        else:
+            failed.append(response.message)
+        response, _ = client.call(f'nearest_orientation@{server}', nearest_request,
+                                  timeout=120.0)
+        if response.success and response.index == expected_index:
+            done['nearest_orientation'] += 1
+        else:
+            failed.append(response.message or f'index {response.index}')
+    elapsed = time.perf_counter() - start
+    return {'done': done, 'failed': failed, 'seconds': elapsed,
+            'rate': sum(done.values()) / elapsed}
+
+
+def head_of_line(duration, rounds, log):
+    """
+    Issue 18 part 1: small calls every 20 ms from another process while this client streams
+    large requests back to back, the node on rclpy's stock executor vs on its dispatch loop.
+
+    Both nodes run side by side (started together); their phases alternate (stock, dispatch,
+    dispatch, stock, ...). Returns {executor: [phase results]}.
+    """
+    import bench_ros
+    candidates = Rotation.random(1_000_000, random_state=8).as_quat()
+    query = Rotation.random(random_state=9)
+    expected_index = int(np.argmin((query.inv() * Rotation.from_quat(candidates)).magnitude()))
+    from quat_tools.services import SERVICE_TYPES
+    x, y, z, w = query.as_quat().tolist()
+    nearest_request = SERVICE_TYPES['nearest_orientation'].Request(
+        query=Quaternion(x=x, y=y, z=z, w=w),
+        candidates_array=messages.quats_to_array_msg(candidates))
+    out = {executor: [] for executor in HOL_NODES}
+    nodes = [common.quat_tools_node('-r', f'__node:={name}', executor=executor)
+             for executor, name in HOL_NODES.items()]
+    try:
+        client = bench_ros.Client('bench_hol_client')
+        try:
+            client.wait([f'{service}@{name}' for name in HOL_NODES.values()
+                         for service in ('sample_orientations', 'nearest_orientation')], 120.0)
+            order = list(HOL_NODES)
+            for round_ in range(rounds):
+                for executor in (order if round_ % 2 == 0 else order[::-1]):
+                    server = HOL_NODES[executor]
+                    _large_stream(client, server, 1.0, nearest_request, expected_index)  # warm
+
+                    def large(seconds):
+                        return _large_stream(client, server, seconds, nearest_request,
+                                             expected_index)
+                    small, stream = _with_small_calls(server, duration, large, HOL_PERIOD)
+                    out[executor].append({'small': small, 'large': stream})
+                    calls = small['latencies']
+                    log(f'  head of line, {executor}: {len(calls)} small calls, p99 '
+                        f'{_ms(calls, 99)}, max {_ms(calls, 100)}; '
+                        f'{stream["rate"]:.2f} large/s, {len(stream["failed"])} failed')
+        finally:
+            client.close()
+    finally:
+        for node in nodes:
+            node.stop()
+    return out
 
 
 def periodic_publication(duration, log):
@@ -427,6 +510,7 @@ def run(quick=False, log=print):
         for floor in floors:
             floor.stop()
     results['periodic'] = periodic_publication(5.0 if quick else 20.0, log)
+    results['head_of_line'] = head_of_line(5.0 if quick else 15.0, 1 if quick else 2, log)
     return results
 
 
@@ -556,6 +640,9 @@ def section(data):
               'handler (sampling and filling 10^6 orientations). Maxima near 3 s, here and '
               'below, are DDS recovering a lost packet at its next heartbeat (Fast DDS: 3 s), '
               'with every answer still right.']
+    hol_lines, hol_misses = _head_of_line_section(data.get('head_of_line'))
+    lines += hol_lines
+    misses += hol_misses
     periodic = data['periodic']
     calls = periodic['small']['latencies']
     p99 = percentile(calls, 99) if calls else float('inf')
@@ -601,6 +688,59 @@ def section(data):
     lines += ['', 'rclpy on that QuaternionArray (32 MB): ' + ', '.join(
         f'{name} {fmt_time(value)}' for name, value in fill['serialization'].items()) + '.',
         '', '![round trip vs count](sets_scaling.png)', '']
+    return lines, misses
+
+
+def _head_of_line_section(hol):
+    """Markdown and misses of the issue 18 head-of-line measurement (stock vs dispatch)."""
+    if not hol:
+        return [], []
+    lines = ['', 'Issue 18, head-of-line blocking: a second client process calls '
+             '`quaternion_to_matrix` every 20 ms (each answer checked) while this client '
+             'streams compact `sample_orientations` 10^6 and `nearest_orientation` over 10^6 '
+             'compact candidates back to back (each answer checked; nearest against scipy). '
+             'Two nodes side by side, one on rclpy\'s stock executor '
+             '(`QUAT_TOOLS_EXECUTOR=stock`: every request in one thread, the path before), one '
+             'on the dispatch loop with its worker threads; their phases alternate in this run. '
+             'Targets (dispatch): p99 <= 5 ms, max <= 20 ms, no wrong answer, every large '
+             'request answered, large throughput >= 0.9x the stock node\'s.', '',
+             '| node loop | phase | small calls | p50 | p99 | max | wrong | large answered | '
+             'failed | large/s |', '|---|---|---|---|---|---|---|---|---|---|']
+    pooled = {}
+    for executor, phases in hol.items():
+        everything = []
+        done = seconds = 0.0
+        for i, phase in enumerate(phases):
+            calls = phase['small']['latencies']
+            everything += calls
+            stream = phase['large']
+            done += sum(stream['done'].values())
+            seconds += stream['seconds']
+            lines.append(f'| {executor} | {i + 1} | {len(calls)} | {_ms(calls, 50)} | '
+                         f'{_ms(calls, 99)} | {_ms(calls, 100)} | {phase["small"]["wrong"]} | '
+                         f'{sum(stream["done"].values())} | {len(stream["failed"])} | '
+                         f'{stream["rate"]:.2f} |')
+        pooled[executor] = (everything, done / seconds if seconds else 0.0,
+                            sum(p['small']['wrong'] for p in phases),
+                            sum(len(p['large']['failed']) for p in phases))
+    misses = []
+    if 'dispatch' in pooled and 'stock' in pooled:
+        calls, rate, wrong, failed = pooled['dispatch']
+        ratio = rate / pooled['stock'][1] if pooled['stock'][1] else float('inf')
+        p99 = percentile(calls, 99) if calls else float('inf')
+        worst = max(calls) if calls else float('inf')
+        checks = {'p99 <= 5 ms': p99 <= 0.005, 'max <= 20 ms': worst <= 0.02,
+                  'no wrong answer': wrong == 0, 'every large request answered': failed == 0,
+                  'large throughput >= 0.9x stock': ratio >= 0.9}
+        lines += ['', f'All phases pooled, dispatch: p99 **{fmt_time(p99)}**, max '
+                  f'**{fmt_time(worst)}** over {len(calls)} calls (stock: p99 '
+                  f'{_ms(pooled["stock"][0], 99)}, max {_ms(pooled["stock"][0], 100)}); large '
+                  f'throughput dispatch / stock **{ratio:.2f}**. '
+                  + '; '.join(f'{name}: {"yes" if ok else "**no**"}'
+                              for name, ok in checks.items()) + '.']
+        misses += [f'head of line (dispatch loop): {name} not met (p99 {fmt_time(p99)}, max '
+                   f'{fmt_time(worst)}, throughput {ratio:.2f}x stock, {wrong} wrong, '
+                   f'{failed} large failed)' for name, ok in checks.items() if not ok]
     return lines, misses
 
 

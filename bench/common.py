@@ -55,9 +55,15 @@ def child_process(argv, env=None):
     return ChildProcess(argv, env or ros_env())
 
 
-def quat_tools_node(*ros_args):
-    """Start the installed quat_tools node with its default config."""
-    return NodeProcess(*ros_args, env=ros_env())
+def quat_tools_node(*ros_args, executor=None):
+    """
+    Start the installed quat_tools node with its default config.
+
+    ``executor`` 'stock' runs it on rclpy's SingleThreadedExecutor (``QUAT_TOOLS_EXECUTOR``),
+    the path before the dispatch loop; None or 'dispatch' on its own loop.
+    """
+    extra = {'QUAT_TOOLS_EXECUTOR': executor} if executor else {}
+    return NodeProcess(*ros_args, env=ros_env(**extra))
 
 
 def floor_node(*args):

@@ -126,7 +126,7 @@ def main(argv=None):
     parser.add_argument('--all-types', action='store_true')
     args = parser.parse_args(rclpy.utilities.remove_ros_args(argv or sys.argv)[1:])
     spin_stock(lambda: FloorNode(args.name, args.extra_services, args.typed, args.compact,
-                                args.all_types))
+                                 args.all_types))
 
 
 if __name__ == '__main__':

@@ -155,7 +155,7 @@ def _round_p50s(values, per_round):
 def ros_section(data, poses):
     """Markdown of parts 2 and 3 (DDS)."""
     from bench_ros import (FLOOR, FLOOR14, FLOOR_TYPED, FLOORS, OTHERS, same_type_floor,
-                           TARGETED)
+                           TARGET_RATIO, TARGETED)
     lat = data['latency']
     per_round = data.get('per_round', 20)
     floor_p50 = statistics.median(lat[FLOOR])
@@ -169,11 +169,13 @@ def ros_section(data, poses):
              'a constant answer of the QuaternionToMatrix type from that node: everything '
              'rclpy costs for 14 services and a quat_tools message type, with no work. '
              'The same-type floor of a service is a do-nothing node with every quat_tools '
-             'service type (`floor_node.py --all-types`, answers `success: true`) answering '
-             'the same requests; each service is timed right next to it. Target: p50 <= 1.1x '
-             'the typed floor for every conversion, distance and compose (2 to 8 orientations) '
-             'service, judged against the same-type floor (for compose the QuaternionToMatrix '
-             'type would leave the cost of its list of messages to the node). "paired" is the '
+             'service type (`floor_node.py --all-types`, answers `success: true`, spun by '
+             '`rclpy.spin`, the stock executor) answering the same requests; each service is '
+             'timed right next to it. Target (issue 18): p50 <= '
+             f'{TARGET_RATIO:g}x the same-type floor for every conversion, distance and compose '
+             '(2 to 8 orientations) service: the node on its dispatch loop '
+             '(`quat_tools.dispatch`) against a node that does nothing on the stock executor. '
+             '"paired" is the '
              'median over the rounds of (p50 of the service in the round / p50 of the floor in '
              'the same round), which cancels the drift of a shared machine; the verdict is on '
              'the paired ratio to the same-type floor.', '',
@@ -198,8 +200,8 @@ def ros_section(data, poses):
                 s / f for s, f in zip(rounds, _round_p50s(same, per_round)))
             same_text, same_paired_text = fmt_time(statistics.median(same)), f'{same_paired:.2f}'
             if key in TARGETED:
-                verdict = _verdict(same_paired, 1.1)
-                if same_paired > 1.1:
+                verdict = _verdict(same_paired, TARGET_RATIO)
+                if same_paired > TARGET_RATIO:
                     misses.append((key, same_paired))
         cost = fmt_time(handler[key]) if key in handler else '-'
         lines.append(f'| {key} | {fmt_time(p50)} | {fmt_time(percentile(values, 99))} | '

@@ -66,11 +66,12 @@ class _Entities:
         # pointer of a handle -> (entity, its action when ready)
         self.by_pointer = {'service': {}, 'timer': {}, 'guard_condition': {},
                            'subscription': {}, 'client': {}}
+        offloaded = []  # in the wait set after the others: their ready requests come last
         for node in nodes:
             for service in node.services:
                 if self._open(service.handle):
                     submit = offload(service) if offload is not None else None
-                    self.services.append(service.handle)
+                    (self.services if submit is None else offloaded).append(service.handle)
                     self.by_pointer['service'][service.handle.pointer] = (service, submit)
             for kind, entities, own in (('timer', node.timers, self.timers),
                                         ('subscription', node.subscriptions,
@@ -84,6 +85,7 @@ class _Entities:
             for waitable in node.waitables:
                 if self._open(waitable):
                     self.waitables.append(waitable)
+        self.services += offloaded
         for guard in own_guards:  # the executor's wake-up: nothing to call
             if guard is not None and self._open(guard.handle):
                 self.guards.append(guard.handle)

@@ -54,7 +54,6 @@ COMPACT_RESPONSES = {
 }
 
 
-
 def _list_size(field, array_field):
     """Return the size of a request with a list of orientations or its compact alternative."""
     return lambda request: len(getattr(request, field)) + len(

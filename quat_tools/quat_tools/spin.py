@@ -25,6 +25,7 @@ benchmarks that measure both). The signals reach the loop at once through
 :data:`SPIN_TIMEOUT`, read at every wait.
 """
 
+import ctypes
 import gc
 import os
 import signal
@@ -42,6 +43,9 @@ SPIN_TIMEOUT = 0.1
 # The environment variable that selects the loop: 'dispatch' (the default) or 'stock'.
 EXECUTOR_VARIABLE = 'QUAT_TOOLS_EXECUTOR'
 EXECUTORS = ('dispatch', 'stock')
+# glibc's mallopt parameters, and the block size below which freed memory stays in the heap.
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
+HEAP_BLOCK_LIMIT = 256 * 2 ** 20
 
 
 class _StopSignals:
@@ -96,6 +100,25 @@ class _StopSignals:
                 self._guard.trigger()
 
 
+def _reuse_freed_blocks():
+    """
+    Let glibc reuse freed large blocks instead of returning them to the system (``mallopt``).
+
+    A 10^6-orientation request or answer passes through several 32 MB buffers (the DDS sample,
+    rclpy's C message, its Python copy). By default each is a fresh ``mmap`` whose pages fault in
+    zeroed during rclpy's conversion, with the GIL held: deserializing such a request took 31-64
+    ms instead of 12-24 ms, serializing an answer 51-94 ms instead of 12-28 ms (in process, one
+    run), and small requests waited that long. The heap then keeps at most what the held large
+    requests peaked at (``LARGE_REQUEST_LIMIT`` bounds it). Nothing happens without glibc.
+    """
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (AttributeError, OSError):
+        return
+    mallopt(M_MMAP_THRESHOLD, HEAP_BLOCK_LIMIT)
+    mallopt(M_TRIM_THRESHOLD, 2 * HEAP_BLOCK_LIMIT)
+
+
 def spin_node(make_node, args=None):
     """
     Create the node ``make_node()`` and spin it until SIGINT, SIGTERM or external shutdown.
@@ -116,6 +139,7 @@ def spin_node(make_node, args=None):
         if choice == 'stock':
             executor = SingleThreadedExecutor()
         else:
+            _reuse_freed_blocks()
             executor = DispatchExecutor(offload=getattr(node, 'offload', None))
         executor.add_node(node)
         # Move everything start-up made (modules, types, the node) out of the collector's

@@ -169,8 +169,8 @@ def test_services_of_any_type_and_parameter_services(client_node):
             request.quaternion.z, request.quaternion.w = 0.3, 0.9
             response = call(client_node, matrix_client, request)
             assert response.success
-            assert list(response.matrix) == [0.1 * i, -0.2 * i, 0.3, 0.9,
-                                              0.1 * i + -0.2 * i, 0.0, 0.0, 0.0, 1.0]
+            expected = [0.1 * i, -0.2 * i, 0.3, 0.9, 0.1 * i + -0.2 * i, 0.0, 0.0, 0.0, 1.0]
+            assert list(response.matrix) == expected
         setter = client_node.create_client(SetParameters, f'/{name}/set_parameters')
         result = call(client_node, setter, SetParameters.Request(
             parameters=[Parameter('gain', value=2.5).to_parameter_msg()]))
@@ -339,7 +339,7 @@ def _large_by_count(service):
 
 
 def test_small_requests_answered_while_large_ones_run(client_node):
-    """While the large handlers wait for the test, small calls are answered; over the limit: busy."""
+    """Small calls are answered while large handlers wait for the test; over the limit: busy."""
     release = threading.Event()
     started = []
     name = unique('dispatch_large')
