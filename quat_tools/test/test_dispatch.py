@@ -433,3 +433,60 @@ def test_client_killed_mid_request_leaves_the_loop_serving(client_node):
         if doomed.poll() is None:
             doomed.kill()
         server.close()
+
+
+def test_bounded_wait_returns_after_its_timeout():
+    """spin_once(timeout_sec=t) with nothing ready returns after about t (generous bounds)."""
+    server = Server(unique('dispatch_bounded'))
+    server.node.create_service(SetBool, '~/set_bool', set_bool)
+    server.executor.spin_once(timeout_sec=0.01)  # build the wait set
+    try:
+        for timeout in (0.05, 0.3):
+            start = time.monotonic()
+            server.executor.spin_once(timeout_sec=timeout)
+            elapsed = time.monotonic() - start
+            assert 0.8 * timeout <= elapsed <= timeout + 2.0, (timeout, elapsed)
+    finally:
+        server.close()
+
+
+STOPPED_NODE = '''
+import sys
+from rclpy.node import Node
+from std_srvs.srv import SetBool
+from quat_tools import spin
+spin.SPIN_TIMEOUT = float(sys.argv[1])  # read by the loop at every wait
+
+
+def make_node():
+    node = Node(sys.argv[2])
+    node.create_service(SetBool, '~/set_bool', lambda request, response: response)
+    return node
+
+
+sys.exit(spin.spin_node(make_node))
+'''
+
+
+@pytest.mark.parametrize('sig', ['SIGINT', 'SIGTERM'])
+def test_stop_signal_ends_a_long_wait_at_once(client_node, sig):
+    """With SPIN_TIMEOUT 30 s, SIGINT/SIGTERM end spin_node within 2 s, exit code 0."""
+    import signal
+    name = unique('dispatch_signal')
+    process = subprocess.Popen([sys.executable, '-c', STOPPED_NODE, '30.0', name],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        client = client_node.create_client(SetBool, f'/{name}/set_bool')
+        assert call(client_node, client, SetBool.Request(data=True), 30.0) is not None
+        time.sleep(0.5)  # the loop is inside its 30 s wait now
+        start = time.monotonic()
+        process.send_signal(getattr(signal, sig))
+        code = process.wait(10.0)
+        elapsed = time.monotonic() - start
+        output = process.stdout.read()
+        assert code == 0 and elapsed < 2.0, (code, elapsed, output)
+        assert 'Traceback' not in output, output
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
