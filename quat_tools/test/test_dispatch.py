@@ -384,6 +384,36 @@ def test_small_requests_answered_while_large_ones_run(client_node):
         server.close()
 
 
+def test_a_failing_large_request_leaves_its_thread_serving(client_node):
+    """A large handler that raises is reported; the one thread then answers the next one."""
+    name = unique('dispatch_failing')
+    errors = []
+    large = large_requests.LargeRequests(1, 1, _large_by_count, _sample_type_refusal,
+                                         errors.append)
+    server = Server(name, large)
+
+    def sample(request, response):
+        if request.count == 1000:
+            raise RuntimeError('broken on purpose')
+        response.success = True
+        response.message = f'count {request.count}'
+        return response
+    server.node.create_service(SampleOrientations, '~/sample', sample)
+    server.start()
+    try:
+        client = client_node.create_client(SampleOrientations, f'/{name}/sample')
+        assert client.wait_for_service(timeout_sec=20.0)
+        lost = client.call_async(SampleOrientations.Request(count=1000))
+        assert wait_until(lambda: (client_node.spin(timeout_sec=0.01), errors)[1])
+        assert 'broken on purpose' in errors[0] and not lost.done()
+        client.remove_pending_request(lost)
+        assert wait_until(lambda: large.held() == 0)
+        assert call(client_node, client, SampleOrientations.Request(count=1001)).message \
+            == 'count 1001'
+    finally:
+        server.close()
+
+
 KILLED_CLIENT = '''
 import sys, time
 import rclpy
