@@ -395,9 +395,9 @@ def _large_stream(client, server, seconds, nearest_request, expected_index):
 
 def head_of_line(duration, rounds, log):
     """
-    Issue 18 part 1: small calls every 20 ms from another process while this client streams
-    large requests back to back, the node on rclpy's stock executor vs on its dispatch loop.
+    Time small calls during streamed large ones, stock executor vs dispatch loop (issue 18).
 
+    A second process calls every 20 ms while this client streams large requests back to back.
     Both nodes run side by side (started together); their phases alternate (stock, dispatch,
     dispatch, stock, ...). Returns {executor: [phase results]}.
     """
