@@ -634,10 +634,10 @@ def section(data):
               f'| {small["idle"]["wrong"]} |',
               f'| during large requests | {len(busy)} | {_ms(busy, 50)} | {_ms(busy, 99)} | '
               f'{_ms(busy, 100)} | {small["busy"]["wrong"]} |', '',
-              'The node serves requests one at a time (single-threaded executor, the '
-              'per-request path of the small services stays as fast as it is): a small request '
-              'that arrives during a large one waits for it, so p99 is about one large '
-              'handler (sampling and filling 10^6 orientations). Maxima near 3 s, here and '
+              'The node answers large requests from its worker threads (issue 18), so a small '
+              'request no longer waits for a whole large one; it still waits while rclpy holds '
+              'the GIL converting a 32 MB message (taking a large request, sending a large '
+              'answer: 10-30 ms each, in any thread). Maxima near 3 s, here and '
               'below, are DDS recovering a lost packet at its next heartbeat (Fast DDS: 3 s), '
               'with every answer still right.']
     hol_lines, hol_misses = _head_of_line_section(data.get('head_of_line'))
