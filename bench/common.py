@@ -207,7 +207,9 @@ def machine():
 
 
 def fmt_time(seconds):
-    """Return a duration with a unit that keeps 3 significant digits."""
+    """Return a duration with a unit that keeps 3 significant digits (also a negative one)."""
+    if seconds < 0:
+        return '-' + fmt_time(-seconds)
     for unit, scale in (('s', 1.0), ('ms', 1e-3), ('µs', 1e-6), ('ns', 1e-9)):
         if seconds >= scale:
             return f'{seconds / scale:.3g} {unit}'
