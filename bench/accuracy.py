@@ -161,7 +161,8 @@ METHOD = '''## How it was measured
   one component 1e-12 ... 1e-2 of the others, Euler middle angles within 1e-9 ... 1e-2 of
   their singular values, norms 1e-160 ... 1e-140, 1e140 ... 1e160, 1e-300 and 1e300 (before
   normalization), rounded rotation matrices and noisy ones (orthogonality error 1e-12 ...
-  1e-4). so3 is measured on single inputs (its float fast path) and on the whole batch (its
+  1e-4), and for `nearest_rotation` matrices with det < 0 (magnitudes 1e-3 ... 1e3, the two
+  smallest singular values at least 0.05 s1 apart, so that the answer is well defined). so3 is measured on single inputs (its float fast path) and on the whole batch (its
   array path); its figure is the larger of the two.
 * **Peers** on the same inputs, in their natural form (scipy `Rotation`, transforms3d
   functions; axis-angle pairs become rotation vectors for scipy; transforms3d's non-unit
@@ -178,7 +179,11 @@ METHOD = '''## How it was measured
   within 1e-7 of a singular value) is a separate row: so3 and scipy report gimbal lock there
   and set the third angle to 0 by convention, so the error is that of the rotation of the
   returned angles, bounded by twice the middle angle's distance from the singular value
-  (transforms3d does not use the convention); its target is scipy's + 0.5 eps.
+  (transforms3d does not use the convention); its target is scipy's + 0.5 eps. The det < 0
+  row of `nearest_rotation` has no scipy figure (`from_matrix` refuses det <= 0); its peer,
+  in the target column only, is the textbook projection `U diag(1, 1, det(U V^T)) V^T` with
+  numpy's SVD, and its exact answer is the same Bar-Itzhack eigenvector (which maximizes
+  tr(R^T M) over all rotations, whatever the sign of det M).
 * **Exactness**: the 24 rotations of the cube group and the 180-degree turns about the 3
   coordinate axes and the 6 face diagonals; an entry counts as exact if it is the exact 0 or
   +-1 of the intended rotation (inputs as a user writes them: `np.pi / 2`, `[0, 0, 1, 1]`).

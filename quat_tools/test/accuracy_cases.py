@@ -17,7 +17,7 @@ Inputs, peers and measurement of the accuracy tests and of docs/ACCURACY.md.
 
 For every public so3 operation: inputs (random plus the hard regions: angles 1e-9 ... 1e-2 and
 pi - 1e-9 ... pi - 1e-2, w ~ 0, one component near 0, Euler angles near gimbal lock, huge and
-tiny norms, rounded and noisy matrices), the exact answer (:mod:`exact`), the error measure,
+tiny norms, rounded and noisy matrices, matrices with det < 0), the exact answer (:mod:`exact`), the error measure,
 and the same operation in scipy and transforms3d where they have it, called on the same
 inputs. so3 is measured both on single inputs (its float fast path) and on the whole batch
 (its array path); its error is the larger of the two.
@@ -80,6 +80,46 @@ def matrix_inputs(rng, n):
     noisy = rounded[: len(q) // 4] + rng.standard_normal((len(q) // 4, 3, 3)) * \
         _log_uniform(rng, len(q) // 4, -12, -4)[:, None, None]
     return np.concatenate([rounded, noisy])
+
+
+def reflection_inputs(rng, n):
+    """
+    Return about `n` matrices with det < 0 (magnitudes 1e-3 ... 1e3), for ``nearest_rotation``.
+
+    Their nearest rotation flips the singular vector of the smallest singular value; that
+    rotation is well defined (and a float answer meaningful) only if the two smallest singular
+    values are apart, so every matrix has ``s2 - s3 >= 0.05 s1``.
+    """
+    out = []
+    for _ in range(100 * max(n, 1)):  # bounded: about 3 draws in 4 are kept
+        if len(out) == max(n, 1):
+            break
+        m = rng.standard_normal((3, 3)) * 10.0 ** rng.uniform(-3, 3)
+        if np.linalg.det(m) > 0.0:
+            m[rng.integers(0, 3)] *= -1.0
+        s = np.linalg.svd(m, compute_uv=False)
+        if s[1] - s[2] >= 0.05 * s[0]:
+            out.append(m)
+    return np.array(out)
+
+
+def reflection_region(case):
+    """Return the region of a ``nearest_rotation`` case: :data:`REFLECTIONS` if det < 0."""
+    return REFLECTIONS if np.linalg.det(case) < 0.0 else None
+
+
+def svd_projection(m):
+    """
+    The textbook nearest rotation ``U diag(1, 1, det(U V^T)) V^T`` (numpy's SVD), det < 0 only.
+
+    The peer of :data:`REFLECTIONS`, where scipy refuses (``from_matrix`` raises for det <= 0);
+    None for other matrices, so it is no peer of the rows scipy has.
+    """
+    if np.linalg.det(m) >= 0.0:
+        return None
+    u, _, vt = np.linalg.svd(m)
+    u[:, 2] *= np.sign(np.linalg.det(u @ vt))
+    return u @ vt
 
 
 def axis_angle_inputs(rng, n):
@@ -145,13 +185,16 @@ class Op:
     def __init__(self, name, cases, exact, error, ours, batch=None, peers=None, region=None):
         self.name, self.cases, self.exact, self.error = name, cases, exact, error
         self.ours, self.batch, self.peers = ours, batch, peers or {}
-        self.region = region or (lambda answer: None)
+        self.region = region or (lambda answer, case: None)  # None: main or extreme
 
 
 # Cases of quat_to_euler whose middle angle is within 1e-7 of a singular value: so3 and
 # scipy report gimbal lock there and set the third angle to 0 by convention, so the error
 # is that of the rotation (up to the middle angle's distance from the singular value).
 LOCK_BAND = 'gimbal-lock band'
+# Matrices with det < 0 (a reflection in them): their nearest rotation is a row of its own,
+# against numpy's SVD projection (scipy refuses them).
+REFLECTIONS = 'det < 0'
 
 
 def _scipy_euler(q, axes):
@@ -181,6 +224,7 @@ def operations(rng, n, so3=so3):
     qd = q[: len(p)] if len(p) <= len(q) else np.concatenate([q, q])[: len(p)]
     v = rng.standard_normal((len(q), 3)) * 10.0 ** rng.uniform(-3, 3, (len(q), 1))
     m = matrix_inputs(rng, max(n // 2, 8))
+    reflections = reflection_inputs(rng, max(n // 4, 4))
     axis, angle = axis_angle_inputs(rng, n)
     rotvec = axis / np.linalg.norm(axis, axis=1, keepdims=True) * angle[:, None] * 0.5
     euler_axes = [EULER_SAMPLE_AXES[i % len(EULER_SAMPLE_AXES)]
@@ -238,9 +282,11 @@ def operations(rng, n, so3=so3):
         Op('orthogonality_error', list(m), lambda c: [X.orthogonality_error(X.mat(c))],
            X.err_values, lambda c: [so3.orthogonality_error(c)],
            lambda cs: so3.orthogonality_error(np.array(cs))[:, None]),
-        Op('nearest_rotation', list(m), lambda c: X.nearest_rotation(X.mat(c)), X.err_matrix,
+        Op('nearest_rotation', list(m) + list(reflections),
+           lambda c: X.nearest_rotation(X.mat(c)), X.err_matrix,
            so3.nearest_rotation, so3.nearest_rotation,
-           {'scipy': lambda c: R_.from_matrix(c).as_matrix()}),
+           {'scipy': lambda c: R_.from_matrix(c).as_matrix(), 'numpy SVD': svd_projection},
+           region=lambda answer, case: reflection_region(case)),
         Op('quat_to_axis_angle', list(q), lambda c: _axis_angle_values(X.axis_angle(X.quat(c))),
            X.err_values, lambda c: _pack(so3.quat_to_axis_angle(c)),
            lambda cs: _pack(so3.quat_to_axis_angle(np.array(cs))),
@@ -279,7 +325,7 @@ def operations(rng, n, so3=so3):
            lambda c: so3.quat_to_euler(c[0], c[1]), None,
            {'scipy': lambda c: _scipy_euler(c[0], c[1]),
             'transforms3d': lambda c: np.array(t3e.quat2euler(_t3(c[0]), _t3_axes(c[1])))},
-           region=lambda answer: LOCK_BAND if answer[1] is not None else None),
+           region=lambda answer, case: LOCK_BAND if answer[1] is not None else None),
         Op('distance', list(zip(p, qd)), lambda c: [X.distance(X.quat(c[0]), X.quat(c[1]))],
            X.err_values, lambda c: [so3.distance(*c)],
            lambda cs: so3.distance(*map(np.array, zip(*cs)))[:, None],
@@ -498,12 +544,13 @@ def summary(op, answers, errors):
     ``{region: {library: Cell}}`` of :func:`measure` results.
 
     Regions: ``'main'``, :data:`EXTREME` (inputs of :func:`extreme` magnitude) and the op's
-    own (:data:`LOCK_BAND`).  A peer's figures leave out its failures: no result, or on
+    own (:data:`LOCK_BAND`, :data:`REFLECTIONS`).  A peer's figures leave out its failures: no result, or on
     extreme magnitudes (where its squares overflow or underflow) an error above 1e3 eps;
     a peer without a single good case in a region is left out.
     """
     extremes = [extreme(c) for c in op.cases]
-    regions = [op.region(a) or (EXTREME if x else 'main') for a, x in zip(answers, extremes)]
+    regions = [op.region(a, c) or (EXTREME if x else 'main')
+               for a, c, x in zip(answers, op.cases, extremes)]
     out = {}
     for region in sorted(set(regions), key=lambda r: (r != 'main', r)):
         picked = [n for n, r in enumerate(regions) if r == region]

@@ -96,7 +96,9 @@ def test_matrices_stay_within_one_and_are_as_orthogonal_as_scipys(measured, name
     ours = np.array([op.ours(c) for c in op.cases])
     batch = op.batch(op.cases)
     assert np.abs(ours).max() <= 1.0 and np.abs(batch).max() <= 1.0
-    normal = [i for i, c in enumerate(op.cases) if not cases.extreme(c)]
+    # scipy refuses det < 0 (the reflections of nearest_rotation): compared where it answers
+    normal = [i for i, c in enumerate(op.cases)
+              if not cases.extreme(c) and op.region(None, c) != cases.REFLECTIONS]
     theirs = np.array([op.peers['scipy'](op.cases[i]) for i in normal])
     ours_error = so3.orthogonality_error(ours[normal]).max()
     batch_error = so3.orthogonality_error(batch[normal]).max()

@@ -16,6 +16,8 @@
 
 import math
 
+import accuracy_cases
+import exact
 import numpy as np
 import pytest
 from quat_tools import so3
@@ -97,13 +99,50 @@ def test_matrix_to_quat_project():
     assert_same_rotation(ours, Rotation.from_matrix(u @ vt).as_quat(), atol=1e-9)
 
 
-def test_nearest_rotation_of_reflection_has_det_plus_one():
-    rng = np.random.default_rng(7)
-    matrix = rng.normal(size=(50, 3, 3))
-    result = so3.nearest_rotation(matrix)
-    np.testing.assert_allclose(np.linalg.det(result), 1.0, atol=1e-12)
-    np.testing.assert_allclose(np.swapaxes(result, -1, -2) @ result, np.broadcast_to(
-        np.eye(3), result.shape), atol=1e-12)
+def _reflections(n, seed):
+    """Return n matrices with det < 0 whose two smallest singular values are apart."""
+    cases = accuracy_cases.reflection_inputs(np.random.default_rng(seed), n)
+    assert len(cases) == n and (np.linalg.det(cases) < 0.0).all()
+    return cases
+
+
+def test_nearest_rotation_of_reflection_is_the_exact_one():
+    """
+    det < 0: so3's answer against the exact nearest rotation (60 digits, Bar-Itzhack).
+
+    The oracle maximizes tr(R^T M) over unit quaternions, with no SVD and no determinant sign:
+    it cannot share a wrongly flipped singular vector. The bound scales with the conditioning
+    s1 / (s2 - s3) of the answer (sigma of M); measured up to 23 eps per unit of it.
+    """
+    matrices = _reflections(60, seed=7)
+    batch = so3.nearest_rotation(matrices)
+    for m, from_batch in zip(matrices, batch):
+        expected = exact.nearest_rotation(exact.mat(m))
+        s = np.linalg.svd(m, compute_uv=False)
+        bound = 64.0 * s[0] / (s[1] - s[2])
+        for ours in (so3.nearest_rotation(m), from_batch):
+            assert np.linalg.det(ours) == pytest.approx(1.0, abs=1e-12)
+            assert float(exact.err_matrix(ours, expected)) <= bound, (m, ours)
+
+
+def test_no_rotation_is_nearer_to_a_reflection():
+    """
+    Brute force, in floats: no rotation of a dense sample is nearer (Frobenius) to M.
+
+    The sample: 4000 Haar rotations (scipy), the 24 cube rotations times the answer, and the
+    answer turned by 1e-4 ... 0.3 rad about 500 random axes (nearer than any of the others
+    could be if the answer were only a local optimum).
+    """
+    rng = np.random.default_rng(8)
+    turns = Rotation.from_rotvec(rng.standard_normal((500, 3)) * np.logspace(-4, -0.5, 500)[:,
+                                                                                          None])
+    haar = Rotation.random(4000, random_state=9).as_matrix()
+    cube = Rotation.create_group('O').as_matrix()
+    for m in _reflections(20, seed=10):
+        ours = so3.nearest_rotation(m)
+        others = np.concatenate([haar, ours @ cube, ours @ turns.as_matrix()])
+        gaps = np.linalg.norm(others - m, axis=(-2, -1)) - np.linalg.norm(ours - m)
+        assert gaps.min() >= -1e-12 * np.abs(m).max(), gaps.min()
 
 
 def test_round_trip_quat_matrix_quat():
