@@ -162,8 +162,9 @@ METHOD = '''## How it was measured
   their singular values, norms 1e-160 ... 1e-140, 1e140 ... 1e160, 1e-300 and 1e300 (before
   normalization), rounded rotation matrices and noisy ones (orthogonality error 1e-12 ...
   1e-4), and for `nearest_rotation` matrices with det < 0 (magnitudes 1e-3 ... 1e3, the two
-  smallest singular values at least 0.05 s1 apart, so that the answer is well defined). so3 is measured on single inputs (its float fast path) and on the whole batch (its
-  array path); its figure is the larger of the two.
+  smallest singular values at least 0.05 s1 apart, so that the answer is well defined). so3
+  is measured on single inputs (its float fast path) and on the whole batch (its array path);
+  its figure is the larger of the two.
 * **Peers** on the same inputs, in their natural form (scipy `Rotation`, transforms3d
   functions; axis-angle pairs become rotation vectors for scipy; transforms3d's non-unit
   results of `qmult`, `qconjugate`, `qinverse` are divided by `qnorm`). The inputs with

@@ -134,8 +134,8 @@ def test_no_rotation_is_nearer_to_a_reflection():
     could be if the answer were only a local optimum).
     """
     rng = np.random.default_rng(8)
-    turns = Rotation.from_rotvec(rng.standard_normal((500, 3)) * np.logspace(-4, -0.5, 500)[:,
-                                                                                          None])
+    angles = np.logspace(-4, -0.5, 500)[:, None]
+    turns = Rotation.from_rotvec(rng.standard_normal((500, 3)) * angles)
     haar = Rotation.random(4000, random_state=9).as_matrix()
     cube = Rotation.create_group('O').as_matrix()
     for m in _reflections(20, seed=10):
