@@ -19,8 +19,8 @@ For every public so3 operation: inputs (random plus the hard regions: angles 1e-
 pi - 1e-9 ... pi - 1e-2, w ~ 0, one component near 0, Euler angles near gimbal lock, huge and
 tiny norms, rounded and noisy matrices, matrices with det < 0), the exact answer
 (:mod:`exact`), the error measure, and the same operation in scipy and transforms3d where they
-have it, called on the same inputs. so3 is measured both on single inputs (its float fast path) and on the whole batch
-(its array path); its error is the larger of the two.
+have it, called on the same inputs. so3 is measured both on single inputs (its float fast
+path) and on the whole batch (its array path); its error is the larger of the two.
 """
 
 import itertools
@@ -545,8 +545,8 @@ def summary(op, answers, errors):
 
     Regions: ``'main'``, :data:`EXTREME` (inputs of :func:`extreme` magnitude) and the op's
     own (:data:`LOCK_BAND`, :data:`REFLECTIONS`).  A peer's figures leave out its failures: no
-    result, or on extreme magnitudes (where its squares overflow or underflow) an error above 1e3 eps;
-    a peer without a single good case in a region is left out.
+    result, or on extreme magnitudes (where its squares overflow or underflow) an error above
+    1e3 eps; a peer without a single good case in a region is left out.
     """
     extremes = [extreme(c) for c in op.cases]
     regions = [op.region(a, c) or (EXTREME if x else 'main')
