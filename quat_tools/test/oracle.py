@@ -122,11 +122,11 @@ def assert_refused(response, words, service):
 class Collector:
     """Collect the messages of a (latched) topic, optionally as raw bytes."""
 
-    def __init__(self, caller, msg_type, topic, raw=False):
-        """Subscribe with the topics' latched QoS on the node of ``caller`` (a ServiceCaller)."""
+    def __init__(self, caller, msg_type, topic, raw=False, qos=SAMPLES_QOS):
+        """Subscribe on the node of ``caller`` (a ServiceCaller); the topics' latched QoS."""
         self.messages, self.caller = [], caller
         self.subscription = caller.node.create_subscription(
-            msg_type, topic, self.messages.append, SAMPLES_QOS, raw=raw)
+            msg_type, topic, self.messages.append, qos, raw=raw)
 
     def wait_for(self, count, timeout=15.0):
         """Spin until ``count`` messages arrived or ``timeout`` passed; return the messages."""

@@ -141,19 +141,39 @@ def test_good_parameters_take_effect_without_restart(caller, parameters):
     assert not caller.call('matrix_to_quaternion', matrix=skewed).success
 
 
+def seeded_sets(seed, count, sets):
+    """
+    The node's periodic sets after ``seed`` is set, by numpy alone: a 4-D normal per row.
+
+    Draw k of the generator ``default_rng(seed)``, normalized, w >= 0 (Haar sampling as in
+    docs; the stream is the one generator the parameter callback seeds).
+    """
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(sets):
+        rows = rng.standard_normal((count, 4))
+        rows /= np.linalg.norm(rows, axis=1, keepdims=True)
+        out.append(rows * np.where(rows[:, 3:] < 0.0, -1.0, 1.0))
+    return out
+
+
 def test_periodic_publication_from_the_seeded_stream(caller, parameters):
     assert parameters.set('sample_count', 20)[0]
-    assert parameters.set('publish_period', 0.1)[0]
+    assert parameters.set('seed', 11)[0]
     received = Collector(caller, PoseArray, '/quat_tools/sampled_orientations')
     try:
+        assert received.wait_for(1)  # the latched set, drawn before the seed was set
+        assert parameters.set('publish_period', 0.1)[0]
         messages = received.wait_for(4)
     finally:
         assert parameters.set('publish_period', 0.0)[0]
+        assert parameters.set('seed', -1)[0]
         assert parameters.set('sample_count', 1000)[0]
         received.close()
     assert len(messages) >= 4
     sets = [quats_of(m) for m in messages[1:4]]
-    assert all(s.shape == (20, 4) for s in sets)
+    for got, expected in zip(sets, seeded_sets(11, 20, 3)):
+        np.testing.assert_allclose(got, expected, rtol=0, atol=4e-16)
     assert not np.array_equal(sets[0], sets[1])  # a fresh draw each time
 
 

@@ -34,7 +34,7 @@ import yaml
 
 README = (Path(__file__).resolve().parents[2] / 'README.md').read_text()
 SERVICE_CALLS = re.findall(r"^ros2 service call (\S+) (\S+) '(.*)'$", README, re.MULTILINE)
-TOPIC_ECHOS = re.findall(r'^ros2 topic echo .*?(/\S+) (\S+)$', README, re.MULTILINE)
+TOPIC_ECHOS = re.findall(r'^ros2 topic echo (.*?)(/\S+) (\S+)$', README, re.MULTILINE)
 CLI_LINES = re.findall(r'^tools/workspace\.sh cli (.*)$', README, re.MULTILINE)
 PYTHON_BLOCKS = re.findall(r'^```python\n(.*?)^```$', README, re.MULTILINE | re.DOTALL)
 
@@ -70,13 +70,35 @@ def test_cli_line(node_process, arguments):
     assert printed.get('success', True) and (printed.get('count', 1) > 0), printed
 
 
-def test_topic_echo_line(node_process):
+def echo_qos(options):
+    """Return the QoS of a `ros2 topic echo` line's options (ros2 topic echo's defaults else)."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    words = dict(re.findall(r'--qos-(durability|reliability) (\S+)', options))
+    assert set(re.findall(r'--\S+', options)) <= {'--qos-durability', '--qos-reliability'}
+    return QoSProfile(
+        depth=1, durability=DurabilityPolicy[words.get('durability', 'volatile').upper()],
+        reliability=ReliabilityPolicy[words.get('reliability', 'reliable').upper()])
+
+
+def test_topic_echo_line(caller):
+    """Each echo line, subscribed as written (its QoS options), gets the latched set."""
+    from oracle import Collector
     from quat_tools.services import QUATERNIONS_TOPIC, SAMPLES_TOPIC
     types = {f'/quat_tools/{SAMPLES_TOPIC}': 'PoseArray',
              f'/quat_tools/{QUATERNIONS_TOPIC}': 'QuaternionArray'}
-    assert {topic for topic, _ in TOPIC_ECHOS} == set(types), TOPIC_ECHOS
-    for topic, type_name in TOPIC_ECHOS:
-        assert import_type(type_name).__name__ == types[topic]
+    assert {topic for _, topic, _ in TOPIC_ECHOS} == set(types), TOPIC_ECHOS
+    for options, topic, type_name in TOPIC_ECHOS:
+        msg_type = import_type(type_name)
+        assert msg_type.__name__ == types[topic]
+        received = Collector(caller, msg_type, topic, qos=echo_qos(options))
+        try:
+            messages = received.wait_for(1)  # a late subscriber: the latched start-up set
+        finally:
+            received.close()
+        assert messages, f'nothing on {topic} with {options!r}'
+        assert messages[0].header.frame_id == 'map'
+        poses = messages[0].poses if hasattr(messages[0], 'poses') else messages[0].xyzw[::4]
+        assert len(poses) > 0, topic
 
 
 @pytest.mark.parametrize('code', PYTHON_BLOCKS,

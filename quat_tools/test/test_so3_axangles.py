@@ -42,10 +42,16 @@ def test_axis_angle_matches_scipy_rotvec():
         Rotation.from_rotvec(rotvec[moving]).as_matrix(), atol=1e-13)
     np.testing.assert_allclose(so3.quat_to_rotvec(q)[~moving], rotvec[~moving], atol=1e-20,
                                rtol=1e-12)
-    for row in q[::97]:
+    half_turns = q[q[:, 3] == 0.0]
+    assert len(half_turns) > 0
+    for row in np.concatenate([q[::97], half_turns]):
         a1, t1 = so3.quat_to_axis_angle(row)
         r = Rotation.from_quat(row).as_rotvec()
-        np.testing.assert_allclose(a1 * t1, r if np.linalg.norm(r) < 3 else a1 * t1, atol=1e-14)
+        if row[3] == 0.0:  # a turn by exactly pi: r and -r are the same rotation
+            gap = min(np.abs(a1 * t1 - r).max(), np.abs(a1 * t1 + r).max())
+            assert gap <= 1e-14, (row, a1 * t1, r)
+        else:  # both canonical (w > 0): one rotation vector, at every angle up to pi
+            np.testing.assert_allclose(a1 * t1, r, atol=1e-14)
         assert t1 == pytest.approx(np.linalg.norm(r), abs=1e-14)
 
 

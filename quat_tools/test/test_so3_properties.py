@@ -151,24 +151,56 @@ def test_wrong_shape_raises(last, lead):
         so3.normalize(bad)
 
 
+def _svd_projection(matrix):
+    """The test's own oracle: U diag(1, 1, det(U V^T)) V^T."""
+    u, _, vt = np.linalg.svd(matrix)
+    return u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt
+
+
 @SETTINGS
 @given(hnp.arrays(np.float64, (3, 3), elements=st.floats(-10, 10)), st.booleans())
 def test_matrices(matrix, project):
+    """Any matrix: a rotation's quaternion, or ValueError; every example asserts one of them."""
     # The test's own oracle may warn on subnormal entries; so3 itself must not.
     with np.errstate(all='ignore'):
         det = np.linalg.det(matrix)
         error = np.abs(matrix.T @ matrix - np.eye(3)).max()
-        u, _, vt = np.linalg.svd(matrix)
+        nearest = _svd_projection(matrix)
     valid = det > 1e-6 and (project or error <= 1e-3 * (1 - 1e-9))
     invalid = det <= -1e-12 or (not project and error > 1e-3 * (1 + 1e-9))
     if valid:
         q = so3.matrix_to_quat(matrix, project=project)
         assert_canonical_unit(q)
-        nearest = u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt  # SVD projection
         np.testing.assert_allclose(so3.quat_to_matrix(q), nearest, atol=1e-9)
     elif invalid:
         with pytest.raises(ValueError, match='rotation matrix'):
             so3.matrix_to_quat(matrix, project=project)
+    else:  # at a threshold or near-singular: either answer is right, nothing else
+        try:
+            q = so3.matrix_to_quat(matrix, project=project)
+        except ValueError as refusal:
+            assert 'rotation matrix' in str(refusal)
+        else:
+            assert_canonical_unit(q)
+
+
+@SETTINGS
+@given(hnp.arrays(np.float64, (4,), elements=st.floats(-1, 1)).filter(
+           lambda q: np.linalg.norm(q) > 0.1),
+       hnp.arrays(np.float64, (3, 3), elements=st.floats(-1, 1)),
+       st.floats(0.0, 1e-4), st.booleans())
+def test_matrices_near_a_rotation_are_accepted_without_project(q, direction, size, project):
+    """
+    A rotation plus noise up to 1e-4 per entry (orthogonality error < 6.1e-4 < 1e-3).
+
+    The strict path (``project=False``) must accept it, as must ``project=True``, and both
+    give the nearest rotation. (Random matrices, as above, almost never come this near.)
+    """
+    matrix = Rotation.from_quat(q).as_matrix() + size * direction
+    assert np.abs(matrix.T @ matrix - np.eye(3)).max() < 1e-3
+    result = so3.matrix_to_quat(matrix, project=project)
+    assert_canonical_unit(result)
+    np.testing.assert_allclose(so3.quat_to_matrix(result), _svd_projection(matrix), atol=1e-9)
 
 
 @SETTINGS
