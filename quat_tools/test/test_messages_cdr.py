@@ -19,7 +19,9 @@ The oracle is rclpy itself: ``serialize_message`` of the message objects built f
 with the generated constructors, and ``deserialize_message`` (the C type support) of our bytes.
 rclpy leaves the alignment padding of CDR uninitialized (whatever the buffer held before), so
 those bytes are compared as "ours are zero"; their positions follow from the CDR rules (each
-primitive aligned to its size, counted after the 4-byte encapsulation), computed here.
+primitive aligned to its size, counted after the 4-byte encapsulation), computed here. The
+frame names include multi-byte UTF-8 ones (a string's length and padding count bytes), and the
+sizes reach the node's default ``max_sample_count``.
 """
 
 import array
@@ -35,6 +37,10 @@ from scipy.spatial.transform import Rotation
 
 FRAME_LETTERS = 'abcdefghijklmnopqrstuvwxyz'
 SIZES = (0, 1, 2, 3, 17, 1000)
+# frame_id is a user parameter: names whose UTF-8 byte count differs from their length, with
+# every byte count mod 4 (the string's length field and the padding after it count bytes).
+MULTI_BYTE_FRAMES = ('é', '€', '𝔪', 'façade', 'карта', '地图x', 'üüü', 'base_лазер_2', '🤖/map')
+LARGE = 100_000  # the node's default max_sample_count
 
 
 def quats(n, seed):
@@ -66,7 +72,7 @@ def padding_positions(frame_id, count, primitive):
     """
     def padded(offset, alignment):
         return offset + (-(offset - 4) % alignment)
-    end_of_string = 4 + 8 + 4 + len(frame_id) + 1
+    end_of_string = 4 + 8 + 4 + len(frame_id.encode('utf-8')) + 1
     count_at = padded(end_of_string, 4)
     pads = list(range(end_of_string, count_at))
     if count or primitive:
@@ -85,12 +91,25 @@ def assert_same_but_padding(ours, theirs, frame_id, count, primitive):
     assert not different.size, f'bytes differ at {different[:10]}'
 
 
-CASES = [(length, n) for length in range(25) for n in SIZES]
+def test_multi_byte_frames_cover_every_padding():
+    sizes = [len(name.encode('utf-8')) for name in MULTI_BYTE_FRAMES]
+    assert {size % 4 for size in sizes} == {0, 1, 2, 3}
+    assert all(size > len(name) for size, name in zip(sizes, MULTI_BYTE_FRAMES))
+    assert {(size - len(name)) % 4 for size, name in zip(sizes, MULTI_BYTE_FRAMES)} == {
+        0, 1, 2, 3}  # so a count of characters pads wrong for some of them
 
 
-@pytest.mark.parametrize('length,n', CASES, ids=[f'frame{f}-n{n}' for f, n in CASES])
-def test_pose_array_bytes_equal_rclpy(length, n):
-    frame_id, stamp = FRAME_LETTERS[:length], Time(sec=1_700_000_000 + n, nanosec=length * 7919)
+CASES = ([(FRAME_LETTERS[:length], n) for length in range(25) for n in SIZES]
+         + [(name, n) for name in MULTI_BYTE_FRAMES for n in (0, 1, 3, 17)]
+         + [('map', LARGE), ('карта', LARGE)])
+IDS = [(f'frame{len(f)}' if f.isascii() else f'utf8frame{MULTI_BYTE_FRAMES.index(f)}') + f'-n{n}'
+       for f, n in CASES]
+
+
+@pytest.mark.parametrize('frame_id,n', CASES, ids=IDS)
+def test_pose_array_bytes_equal_rclpy(frame_id, n):
+    length = len(frame_id)
+    stamp = Time(sec=1_700_000_000 + n, nanosec=length * 7919)
     q = quats(n, seed=length * 31 + n)
     ours = messages.pose_array_cdr(q, frame_id, stamp)
     reference = reference_pose_array(q, frame_id, stamp)
@@ -103,9 +122,10 @@ def test_pose_array_bytes_equal_rclpy(length, n):
     assert not poses[:, :3].any()
 
 
-@pytest.mark.parametrize('length,n', CASES, ids=[f'frame{f}-n{n}' for f, n in CASES])
-def test_quaternion_array_bytes_equal_rclpy(length, n):
-    frame_id, stamp = FRAME_LETTERS[:length], Time(sec=-5 + n, nanosec=999_999_999 - length)
+@pytest.mark.parametrize('frame_id,n', CASES, ids=IDS)
+def test_quaternion_array_bytes_equal_rclpy(frame_id, n):
+    length = len(frame_id)
+    stamp = Time(sec=-5 + n, nanosec=999_999_999 - length)
     q = quats(n, seed=length * 37 + n + 1)
     ours = messages.quaternion_array_cdr(q, frame_id, stamp)
     reference = reference_quaternion_array(q, frame_id, stamp)
