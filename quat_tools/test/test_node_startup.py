@@ -19,17 +19,18 @@ The installed node executable is run with a bad params file, as by ``ros2 run ..
 bad.yaml``: exit code 1, one FATAL line naming each bad parameter, its value and what is allowed,
 no traceback. (Only that file: after the default file, rcl was seen to drop a later value of
 another type, and the node started with the first value.) The pip wheels hold no ``launch`` /
-``launch_ros``, so the launch file is loaded with stand-ins of the few classes it uses (same names
-and arguments as in Jazzy) and its exit handler is called the way the launch service calls it.
+``launch_ros``, so the launch file is loaded with stand-ins of the few classes it uses
+(:mod:`launch_stand_ins`: Jazzy's names and signatures) and its exit handler is called the way
+the launch service calls it, with exit codes 0, 1 and -signal.
 """
 
 import importlib.util
 from pathlib import Path
 import subprocess
 import sys
-import types
 
 from ament_index_python.packages import get_package_share_directory
+import launch_stand_ins
 from node_harness import node_executable, ros_child_env
 import pytest
 import yaml
@@ -75,36 +76,10 @@ def test_bad_start_up_parameters_end_in_one_fatal_line(tmp_path, case):
 
 # ------------------------------------------------------------------ the launch file
 
-class Recorded:
-    """A stand-in launch entity: keeps its arguments."""
-
-    def __init__(self, *args, **kwargs):
-        self.args, self.kwargs = args, kwargs
-
-
-def stand_in_modules():
-    """Return stand-ins of the launch and launch_ros modules the launch file imports."""
-    names = {
-        'launch': ['LaunchDescription'],
-        'launch.actions': ['DeclareLaunchArgument', 'RegisterEventHandler', 'Shutdown'],
-        'launch.event_handlers': ['OnProcessExit'],
-        'launch.substitutions': ['LaunchConfiguration'],
-        'launch_ros': [],
-        'launch_ros.actions': ['Node'],
-    }
-    modules = {}
-    for module_name, class_names in names.items():
-        module = types.ModuleType(module_name)
-        for class_name in class_names:
-            setattr(module, class_name, type(class_name, (Recorded,), {}))
-        modules[module_name] = module
-    return modules
-
-
 @pytest.fixture
 def launch_description(monkeypatch):
     """Return the installed launch file's module and its LaunchDescription (stand-ins)."""
-    for name, module in stand_in_modules().items():
+    for name, module in launch_stand_ins.modules().items():
         monkeypatch.setitem(sys.modules, name, module)
     path = Path(get_package_share_directory('quat_tools')) / 'launch' / 'quat_tools.launch.py'
     spec = importlib.util.spec_from_file_location('quat_tools_launch', path)
@@ -113,42 +88,80 @@ def launch_description(monkeypatch):
     return launch_file, launch_file.generate_launch_description()
 
 
-class Exited:
-    """What the launch service hands an OnProcessExit handler (launch.events.ProcessExited)."""
+def entities_of(description, kind):
+    """Return the entities of the description that are of the stand-in class ``kind``."""
+    return [e for e in description.kwargs['initial_entities'] if isinstance(e, kind)]
 
-    def __init__(self, returncode):
-        self.returncode, self.process_name = returncode, 'quat_tools_node-1'
+
+def exited(node, returncode):
+    """Return the event the launch service hands an OnProcessExit handler when node exits."""
+    return launch_stand_ins.ProcessExited(
+        returncode=returncode, action=node, name='quat_tools_node-1',
+        cmd=[node_executable()], cwd=None, env=None, pid=4242)
 
 
 def test_launch_file_ends_with_the_node_and_fails_when_it_fails(launch_description):
-    launch_file, description = launch_description
-    (entities,) = description.args
-    nodes = [e for e in entities if type(e).__name__ == 'Node']
-    handlers = [e for e in entities if type(e).__name__ == 'RegisterEventHandler']
-    assert len(nodes) == 1 and len(handlers) == 1
-    node = nodes[0]
+    _, description = launch_description
+    (node,) = entities_of(description, launch_stand_ins.Node)
+    (registered,) = entities_of(description, launch_stand_ins.RegisterEventHandler)
     assert node.kwargs['package'] == 'quat_tools'
     assert node.kwargs['executable'] == 'quat_tools_node'
-    assert [p.args for p in node.kwargs['parameters']] == [('params_file',)]
-    (on_exit,) = handlers[0].args
-    assert type(on_exit).__name__ == 'OnProcessExit'
+    assert [p.kwargs['variable_name'] for p in node.kwargs['parameters']] == ['params_file']
+    on_exit = registered.kwargs['event_handler']
+    assert isinstance(on_exit, launch_stand_ins.OnProcessExit)
     assert on_exit.kwargs['target_action'] is node
-    handler = on_exit.kwargs['on_exit']
+    assert on_exit.matches(exited(node, 0))
 
     # The node failed (e.g. its FATAL line about parameters): raising from the handler is what
     # makes the Jazzy launch service log it, shut down and return exit code 1.
     with pytest.raises(RuntimeError, match='exited with code 1'):
-        handler(Exited(1), context=None)
+        on_exit.handle(exited(node, 1), None)
     # The node ended cleanly (SIGINT): shut the launch down, exit code 0.
-    (shutdown,) = handler(Exited(0), context=None)
-    assert type(shutdown).__name__ == 'Shutdown'
-    assert shutdown.kwargs['reason']
+    (shutdown,) = on_exit.handle(exited(node, 0), None)
+    assert isinstance(shutdown, launch_stand_ins.Shutdown)
+    assert shutdown.kwargs['reason'] != 'reason not given'
+
+
+@pytest.mark.parametrize('signal_number', [2, 6, 9, 11, 15])
+def test_launch_fails_when_the_node_is_killed_by_a_signal(launch_description, signal_number):
+    """A node ended by a signal has a negative exit code (-signal): a failure, not a stop."""
+    _, description = launch_description
+    (node,) = entities_of(description, launch_stand_ins.Node)
+    (registered,) = entities_of(description, launch_stand_ins.RegisterEventHandler)
+    with pytest.raises(RuntimeError, match=f'exited with code -{signal_number}'):
+        registered.kwargs['event_handler'].handle(exited(node, -signal_number), None)
 
 
 def test_launch_file_declares_its_arguments(launch_description):
     _, description = launch_description
-    (entities,) = description.args
-    declared = {e.args[0]: e.kwargs for e in entities
-                if type(e).__name__ == 'DeclareLaunchArgument'}
+    declared = {e.kwargs['name']: e.kwargs
+                for e in entities_of(description, launch_stand_ins.DeclareLaunchArgument)}
     assert set(declared) == {'params_file', 'namespace'}
     assert Path(declared['params_file']['default_value']).is_file()
+
+
+def test_every_launch_configuration_names_a_declared_argument(launch_description):
+    _, description = launch_description
+    declared = {e.kwargs['name']
+                for e in entities_of(description, launch_stand_ins.DeclareLaunchArgument)}
+    used = [c.kwargs['variable_name'] for c in launch_stand_ins.LaunchConfiguration.made]
+    assert used, 'the launch file uses no LaunchConfiguration'
+    assert set(used) <= declared, (sorted(set(used) - declared), sorted(declared))
+    assert set(used) == declared  # and every declared argument is used
+
+
+@pytest.mark.parametrize('call', [
+    lambda m: m.OnProcessExit(target_action=None, on_exit=[], on_exitt=None),
+    lambda m: m.OnProcessExit(None, []),
+    lambda m: m.Shutdown('positional reason'),
+    lambda m: m.Node(package='quat_tools', executable='quat_tools_node', parameter=[]),
+    lambda m: m.Node(executable='quat_tools_node', parameters='params.yaml'),
+    lambda m: m.DeclareLaunchArgument('x', default='1'),
+    lambda m: m.LaunchConfiguration('x', 'default'),
+], ids=['OnProcessExit_unknown', 'OnProcessExit_positional', 'Shutdown_positional',
+        'Node_unknown', 'Node_parameters_not_a_list', 'DeclareLaunchArgument_unknown',
+        'LaunchConfiguration_positional_default'])
+def test_stand_ins_refuse_what_jazzy_refuses(call):
+    """The stand-ins' signatures are Jazzy's: what launch 3.4 / launch_ros 0.26 refuse, too."""
+    with pytest.raises(TypeError):
+        call(launch_stand_ins)
