@@ -110,10 +110,10 @@ def reflection_region(case):
 
 def svd_projection(m):
     """
-    The textbook nearest rotation ``U diag(1, 1, det(U V^T)) V^T`` (numpy's SVD), det < 0 only.
+    Return the textbook nearest rotation ``U diag(1, 1, det(U V^T)) V^T`` for det < 0 only.
 
-    The peer of :data:`REFLECTIONS`, where scipy refuses (``from_matrix`` raises for det <= 0);
-    None for other matrices, so it is no peer of the rows scipy has.
+    With numpy's SVD: the peer of :data:`REFLECTIONS`, where scipy refuses (``from_matrix``
+    raises for det <= 0); None for other matrices, so it is no peer of the rows scipy has.
     """
     if np.linalg.det(m) >= 0.0:
         return None

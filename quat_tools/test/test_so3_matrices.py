@@ -108,11 +108,12 @@ def _reflections(n, seed):
 
 def test_nearest_rotation_of_reflection_is_the_exact_one():
     """
-    det < 0: so3's answer against the exact nearest rotation (60 digits, Bar-Itzhack).
+    Check so3's answer for det < 0 against the exact nearest rotation (60 digits).
 
-    The oracle maximizes tr(R^T M) over unit quaternions, with no SVD and no determinant sign:
-    it cannot share a wrongly flipped singular vector. The bound scales with the conditioning
-    s1 / (s2 - s3) of the answer (sigma of M); measured up to 23 eps per unit of it.
+    The oracle (Bar-Itzhack) maximizes tr(R^T M) over unit quaternions, with no SVD and no
+    determinant sign: it cannot share a wrongly flipped singular vector. The bound scales with
+    the conditioning s1 / (s2 - s3) of the answer (s: the singular values of M); measured up to
+    23 eps per unit of it.
     """
     matrices = _reflections(60, seed=7)
     batch = so3.nearest_rotation(matrices)

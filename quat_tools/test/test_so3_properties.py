@@ -152,7 +152,7 @@ def test_wrong_shape_raises(last, lead):
 
 
 def _svd_projection(matrix):
-    """The test's own oracle: U diag(1, 1, det(U V^T)) V^T."""
+    """Return the test's own oracle, U diag(1, 1, det(U V^T)) V^T."""
     u, _, vt = np.linalg.svd(matrix)
     return u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt
 
