@@ -26,8 +26,11 @@ Example::
     caller = ServiceCaller(node)
     response = caller.call('quaternion_to_matrix', quaternion=Quaternion(z=1.0, w=1.0))
     quats = caller.call_array('sample_orientations', count=1_000_000, seed=7)   # (n, 4) numpy
+    caller.resends    # Counter: the requests sent again, by service name (none, normally)
 """
 
+from collections import Counter
+import math
 import time
 
 from rclpy.executors import SingleThreadedExecutor
@@ -46,6 +49,9 @@ class ServiceCaller:
         self.executor = executor or SingleThreadedExecutor(context=node.context)
         self.executor.add_node(node)
         self._clients = {}
+        # Every re-send of :meth:`call`, by service name: each is an answer that was lost or
+        # slower than the call's resend_after_sec. Tests assert it stays empty.
+        self.resends = Counter()
 
     def client(self, name):
         """Return the warm client of service ``name`` (e.g. 'quaternion_to_matrix')."""
@@ -63,9 +69,12 @@ class ServiceCaller:
         Call service ``name`` with ``request`` or a request built from ``fields``.
 
         A request that got no answer after ``resend_after_sec`` is sent again (the wait doubles
-        each time): DDS can drop the first exchange of a freshly matched client and server, and
-        every quat_tools service answers the same request the same way. Raises ``TimeoutError``
-        when the service is not there or does not answer within ``timeout_sec`` in all.
+        each time; ``None``: never): DDS can drop the first exchange of a freshly matched client
+        and server, and every quat_tools service answers the same request the same way. Each
+        re-send is counted in ``resends[name]``; pass a ``resend_after_sec`` above the expected
+        answer time of a large request (or None), or a slow answer counts as a lost one.
+        Raises ``TimeoutError`` when the service is not there or does not answer within
+        ``timeout_sec`` in all.
         """
         client = self.client(name)
         if request is None:
@@ -74,7 +83,7 @@ class ServiceCaller:
         if not client.service_is_ready() and not client.wait_for_service(timeout_sec):
             raise TimeoutError(f'service {client.srv_name} is not available')
         future = client.call_async(request)
-        resend_at = time.monotonic() + resend_after_sec
+        resend_at = math.inf if resend_after_sec is None else time.monotonic() + resend_after_sec
         while not future.done():
             now = time.monotonic()
             if now >= deadline:
@@ -83,20 +92,23 @@ class ServiceCaller:
             if now >= resend_at:
                 client.remove_pending_request(future)
                 future = client.call_async(request)
+                self.resends[name] += 1
                 resend_after_sec *= 2.0
                 resend_at = now + resend_after_sec
             self.executor.spin_once(timeout_sec=min(deadline, resend_at) - now)
         return future.result()
 
-    def call_array(self, name, timeout_sec=60.0, **fields):
+    def call_array(self, name, timeout_sec=60.0, resend_after_sec=1.0, **fields):
         """
         Call service ``name`` with ``compact: true``; return its orientations as an (n, 4) array.
 
         For the services of ``COMPACT_RESPONSES`` (sample_orientations,
         interpolate_orientations). The array is a view of the response's ``QuaternionArray``
         (no copy). Raises ``ValueError`` with the node's message when it refuses the request.
+        ``resend_after_sec`` is that of :meth:`call`.
         """
-        response = self.call(name, timeout_sec=timeout_sec, compact=True, **fields)
+        response = self.call(name, timeout_sec=timeout_sec, resend_after_sec=resend_after_sec,
+                             compact=True, **fields)
         if not response.success:
             raise ValueError(f'{name}: {response.message}')
         return quats_from_array_msg(getattr(response, COMPACT_RESPONSES[name]))

@@ -17,9 +17,16 @@ Fixtures shared by the tests: a real quat_tools node over real DDS on localhost.
 
 Discovery is limited to localhost and every run uses its own ROS_DOMAIN_ID (set by
 tools/workspace.sh, or derived from the process id here), so parallel runs never meet.
+
+Every test asserts that no ServiceCaller of the test process re-sent a request beyond the
+warm-up of its client/server pair (:mod:`resends`), unless it is marked ``loss``.
+``QUAT_TOOLS_TEST_DROP_ANSWER=N`` starts the module's node through ``dropping_node.py``, which
+drops its N-th answer (``test_node_resends.py`` runs a test module so, to see it fail).
 """
 
 import os
+from pathlib import Path
+import sys
 
 import pytest
 
@@ -32,6 +39,50 @@ def pytest_addoption(parser):
                      help='run the long reliability run (10x counts, 10 minutes of traffic)')
     parser.addoption('--accuracy-slow', action='store_true',
                      help='test_so3_accuracy with 10x the cases (a few minutes)')
+
+
+def _resends():
+    """Return the :mod:`resends` module, or None where there is no ROS build (so3-only runs)."""
+    try:
+        import resends
+    except ImportError:
+        return None
+    return resends
+
+
+@pytest.fixture(scope='session', autouse=True)
+def resends_counted():
+    """Register every ServiceCaller of the run; no re-send may be left unreported at the end."""
+    resends = _resends()
+    if resends is not None:
+        resends.register_every_caller()
+    yield resends
+    if resends is not None:
+        assert not resends.unexpected(), 're-sent after the last test'
+
+
+@pytest.fixture(autouse=True)
+def no_resends(request, resends_counted):
+    """Fail the test if a ServiceCaller re-sent a request (beyond warm-ups) during it."""
+    if resends_counted is None:
+        yield
+        return
+    during_setup = resends_counted.unexpected()  # e.g. in a module fixture
+    yield
+    resent = {**during_setup}
+    for key, count in resends_counted.unexpected().items():
+        resent[key] = resent.get(key, 0) + count
+    if resent and request.node.get_closest_marker('loss') is None:
+        pytest.fail(f're-sent {sum(resent.values())} request(s) (answers lost or slower '
+                    f'than the re-send time): {resent}', pytrace=False)
+
+
+def pytest_terminal_summary(terminalreporter):
+    resends = sys.modules.get('resends')
+    if resends is not None and resends.WARM_UP_REPORT:
+        terminalreporter.write_line(
+            'warm-ups that re-sent a first request (lost first exchanges): '
+            + '; '.join(f'{server} {counts}' for server, counts in resends.WARM_UP_REPORT))
 
 
 @pytest.fixture(scope='session')
@@ -48,13 +99,16 @@ def ros():
 def node_process(ros):
     """Start the node with the installed default config; stop it after the module."""
     from node_harness import NodeProcess
-    process = NodeProcess()
+    drop = os.environ.get('QUAT_TOOLS_TEST_DROP_ANSWER')
+    command = None if drop is None else [
+        sys.executable, str(Path(__file__).with_name('dropping_node.py')), drop]
+    process = NodeProcess(command=command)
     yield process
     process.stop()
 
 
 @pytest.fixture(scope='module')
-def caller(ros, node_process):
+def caller(ros, node_process, resends_counted):
     """Return a ServiceCaller bound to the node of this module."""
     import rclpy
     from quat_tools.client import ServiceCaller
@@ -62,6 +116,7 @@ def caller(ros, node_process):
     service_caller = ServiceCaller(node)
     assert service_caller.wait_for_service('quaternion_to_matrix', 20.0), \
         'node did not come up: ' + node_process.output()
+    resends_counted.warm_up(service_caller)
     yield service_caller
     service_caller.executor.shutdown()
     node.destroy_node()

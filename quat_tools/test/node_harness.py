@@ -88,9 +88,13 @@ class ChildProcess:
 class NodeProcess(ChildProcess):
     """The installed quat_tools node on this run's ROS_DOMAIN_ID, discovery on localhost only."""
 
-    def __init__(self, *ros_args, name=None, env=None):
-        """Start the node; ``ros_args`` are extra ``--ros-args`` items (e.g. '-p', 'seed:=3')."""
+    def __init__(self, *ros_args, name=None, env=None, command=None):
+        """
+        Start the node; ``ros_args`` are extra ``--ros-args`` items (e.g. '-p', 'seed:=3').
+
+        ``command`` replaces the installed executable (a list, e.g. a test's wrapper script).
+        """
         args = ['--ros-args', '--params-file', default_params_file(), *ros_args]
         if name is not None:
             args += ['-r', f'__node:={name}']
-        super().__init__([node_executable(), *args], env)
+        super().__init__([*(command or [node_executable()]), *args], env)

@@ -26,7 +26,8 @@ contain. Run as a script it is one client process of the load, soak and fault te
 
 The first form prints ``READY`` once every service is there (with ``--go`` it then waits for a
 line on stdin, so that all clients start together), makes ``--calls`` checked calls (or fewer
-if ``--duration`` seconds pass first) and prints one JSON line with its figures. ``--flood``
+if ``--duration`` seconds pass first) and prints one JSON line with its figures (failures,
+timeouts, and the re-sends of its warm-up and of its calls, all counted). ``--flood``
 sends large requests without waiting for their answers, prints ``SENT`` and sleeps until it is
 killed (bounded by ``--duration``). Every loop is bounded in count and time.
 """
@@ -780,6 +781,12 @@ BAD_KINDS = tuple(BAD_SERVICES)
 HUGE_KINDS = ('oversized_list', 'oversized_compact')
 
 
+def extreme_size(case, limit=DEFAULT_MAX_COUNT):
+    """Return True for a request with a list or array field above ``limit`` elements."""
+    return any(len(getattr(value, 'xyzw', value)) > limit for value in case.fields.values()
+               if isinstance(value, (list, tuple, array.array, np.ndarray, QuaternionArray)))
+
+
 def corner_cases():
     """
     Return the deterministic bad requests: every non-finite value in every field, every limit.
@@ -993,6 +1000,7 @@ def run_load(caller, rng, calls, duration, bad_fraction, seeded_fraction=0.1, ti
     by_service = dict.fromkeys(ALL_SERVICES, 0)
     timeouts = bad = resend_answered = 0
     lost = []
+    resends_before = caller.resends.copy()
     done = 0
     for done in range(1, calls + 1):
         if time.monotonic() > deadline:
@@ -1030,34 +1038,33 @@ def run_load(caller, rng, calls, duration, bad_fraction, seeded_fraction=0.1, ti
             failures.append(f'{case.service} ({case.kind}): {verdict}')
         elif verdict is not None:
             digests.setdefault(str(verdict[0]), set()).add(verdict[1])
+    resent = dict(caller.resends - resends_before)
     return dict(calls=done, bad=bad, timeouts=timeouts, timeout_services=lost,
-                resend_answered=resend_answered, failures=len(failures),
+                resend_answered=resend_answered, resends=sum(resent.values()),
+                resent_services=resent, failures=len(failures),
                 first_failures=failures[:10], latency_ms=percentiles(latencies),
                 by_service=by_service, digests={k: sorted(v) for k, v in digests.items()})
 
 
-def warm_up(caller, rng, services=ALL_SERVICES, attempts=5, timeout=2.0):
+def warm_up(caller, rng, services=ALL_SERVICES, timeout=10.0):
     """
-    Make one checked call per service, re-sending a request whose answer does not come.
+    Make one checked call per service; return the re-sends each took, {service: count}.
 
-    Returns the services whose first answer was lost. (A request sent right after a server
-    (re)started can go unanswered; see docs/RELIABILITY.md.)
+    The first exchange of a new client/server pair can go unanswered (see docs/RELIABILITY.md),
+    so this is the one place where a re-send is expected: ``caller.call`` re-sends after 1, 3
+    and 7 s and counts each in ``caller.resends``; nothing here retries silently. Raises
+    ``TimeoutError`` when a service does not answer within ``timeout`` and ``WrongAnswer``
+    for a wrong answer. A caller of this asserts the counts (at most one per service: one lost
+    first exchange; traffic after the warm-up must re-send nothing).
     """
-    lost = []
+    before = caller.resends.copy()
     for service in services:
         case = good_case(rng, service)
-        for attempt in range(attempts):
-            try:
-                response = caller.call(service, timeout_sec=timeout, **case.fields)
-                break
-            except TimeoutError:
-                lost.append(service)
-        else:
-            raise TimeoutError(f'{service}: no answer to {attempts} requests')
+        response = caller.call(service, timeout_sec=timeout, **case.fields)
         verdict = judge(case, response)
         if is_failure(verdict):
             raise WrongAnswer(f'{service}: {verdict}')
-    return lost
+    return dict(caller.resends - before)
 
 
 def flood(node, server, count, duration):
@@ -1112,7 +1119,7 @@ def main(argv=None):
                 print(json.dumps(dict(error=f'{name} not available in {args.wait} s')),
                       flush=True)
                 return 2
-        lost = warm_up(caller, np.random.default_rng(args.seed + 1))
+        warm_up_resends = warm_up(caller, np.random.default_rng(args.seed + 1))
         waited = time.monotonic() - start
         print('READY', flush=True)
         if args.go:
@@ -1120,7 +1127,7 @@ def main(argv=None):
         began = time.monotonic()
         figures = run_load(caller, np.random.default_rng(args.seed), args.calls,
                            args.duration, args.bad_fraction)
-        figures.update(waited_s=round(waited, 3), warmup_lost=lost,
+        figures.update(waited_s=round(waited, 3), warm_up_resends=warm_up_resends,
                        seconds=round(time.monotonic() - began, 3))
         print(json.dumps(figures), flush=True)
         return 0

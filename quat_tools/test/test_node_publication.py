@@ -35,6 +35,7 @@ from quat_tools.services import QUATERNIONS_QOS
 import rclpy
 from rcl_interfaces.msg import Log
 from rclpy.executors import SingleThreadedExecutor
+import resends
 from scipy.spatial.transform import Rotation
 
 NAME = f'qt_slow_build_{os.getpid()}'
@@ -75,6 +76,7 @@ def test_services_answer_while_a_slow_set_is_built(ros):
     spinner.start()
     try:
         assert caller.wait_for_service('quaternion_to_matrix', 20.0)
+        resends.warm_up(caller, services=('quaternion_to_matrix',))
         assert node.building.wait(10.0), 'the periodic build never started'
         rng = np.random.default_rng(1)
         answered = 0

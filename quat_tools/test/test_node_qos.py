@@ -34,6 +34,7 @@ from quat_tools.client import ServiceCaller
 from quat_tools.services import SAMPLES_QOS
 import rclpy
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+import resends
 import yaml
 
 
@@ -52,6 +53,7 @@ def overridden_node(ros, tmp_path):
         caller = ServiceCaller(node, server='/' + name)
         started.append((process, caller))
         assert caller.wait_for_service('sample_orientations', 20.0), process.output()
+        resends.warm_up(caller, services=('sample_orientations',))
         return caller, topic
 
     yield start

@@ -30,6 +30,7 @@ import time
 
 from node_harness import ChildProcess, default_params_file
 import pytest
+import resends
 
 # Where the spin loop's wait timeout lives (module, name): the one place this test names it.
 SPIN_TIMEOUT_AT = ('quat_tools.node', 'SPIN_TIMEOUT')
@@ -65,7 +66,7 @@ def test_signal_wakes_an_idle_node_at_once(ros, sig):
     caller = ServiceCaller(node, server='/' + name)
     try:
         assert caller.wait_for_service('orientation_distance', 30.0), process.output()
-        assert caller.call('orientation_distance').success
+        resends.warm_up(caller, services=('orientation_distance',))
         time.sleep(1.0)  # idle: the node is inside one long wait now
         start = time.monotonic()
         process.process.send_signal(sig)

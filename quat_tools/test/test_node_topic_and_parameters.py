@@ -26,6 +26,7 @@ from quat_tools.client import ServiceCaller
 import rclpy
 from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.parameter import Parameter, parameter_value_to_python
+import resends
 
 
 def quats_of(pose_array):
@@ -143,7 +144,7 @@ def test_good_parameters_take_effect_without_restart(caller, parameters):
 
 def seeded_sets(seed, count, sets):
     """
-    The node's periodic sets after ``seed`` is set, by numpy alone: a 4-D normal per row.
+    Return the node's periodic sets after ``seed`` is set, by numpy alone: a 4-D normal each.
 
     Draw k of the generator ``default_rng(seed)``, normalized, w >= 0 (Haar sampling as in
     docs; the stream is the one generator the parameter callback seeds).
@@ -202,6 +203,7 @@ def test_namespace_and_remapping(ros):
     try:
         caller = ServiceCaller(node, server='/robot1/quat_tools')
         assert caller.wait_for_service('orientation_distance', 20.0), process.output()
+        resends.warm_up(caller, services=('orientation_distance',))
         assert caller.call('orientation_distance', a=Quaternion(), b=Quaternion()).success
     finally:
         caller.executor.shutdown()

@@ -29,6 +29,7 @@ import pytest
 from quat_tools.client import ServiceCaller
 from quat_tools.node import RefusalLog
 import rclpy
+import resends
 
 MORE = re.compile(r' \(and (\d+) more refusals in the last (\d+\.\d) s\)$')
 
@@ -101,6 +102,7 @@ def test_node_log_counts_every_refusal_of_a_burst(ros):
     caller = ServiceCaller(node, server='/' + name)
     try:
         assert caller.wait_for_service('quaternion_to_matrix', 20.0), process.output()
+        resends.warm_up(caller, services=('quaternion_to_matrix',))
         burst = 120
         start = time.monotonic()
         for i in range(burst):

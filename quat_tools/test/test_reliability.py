@@ -45,6 +45,7 @@ from quat_tools.services import SERVICE_TYPES
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import DescribeParameters, GetParameters, SetParameters
 import reliability_worker as rw
+import resends
 from scipy.spatial.transform import Rotation
 
 WORKER = str(Path(__file__).with_name('reliability_worker.py'))
@@ -162,10 +163,18 @@ def call_ros_service(service_caller, srv_type, name, request, timeout=10.0):
         service_caller.node.destroy_client(client)
 
 
-def timed_call(service_caller, service, timeout=30.0, **fields):
-    """Return (response, seconds) of one call."""
+def timed_call(service_caller, service, timeout=30.0, resend_after_sec=1.0, **fields):
+    """
+    Return (response, seconds) of one call.
+
+    ``resend_after_sec=None`` for a request whose answer takes about a second or more (100 000
+    poses or list elements): a re-send would count a slow answer as a lost one (conftest fails
+    every test that re-sent) and double the node's work; a lost answer still fails the call,
+    by its timeout.
+    """
     start = time.perf_counter()
-    response = service_caller.call(service, timeout_sec=timeout, **fields)
+    response = service_caller.call(service, timeout_sec=timeout,
+                                   resend_after_sec=resend_after_sec, **fields)
     return response, time.perf_counter() - start
 
 
@@ -258,10 +267,10 @@ def percentiles(seconds):
 
 
 def warm_up(service_caller, what):
-    """Warm a new client/server pair up (one call per service); count lost first answers."""
-    lost = rw.warm_up(service_caller, np.random.default_rng(99))
-    FIGURES.setdefault('warmup_lost_first_answers', {})[what] = lost
-    return lost
+    """Warm a new client/server pair up (one call per service); record its re-sends."""
+    resent = resends.warm_up(service_caller)  # asserts at most one per service
+    FIGURES.setdefault('warm_up_resends', {})[what] = resent
+    return resent
 
 
 # ------------------------------------------------------------------ fuzz
@@ -303,7 +312,10 @@ def test_fuzz_bad_requests_interleaved_with_good(node_process, caller, scale):
         elif draw < 0.6:
             cases.append(rw.extreme_case(rng))
         for case in cases:
-            response, seconds = timed_call(caller, case.service, 30.0, **case.fields)
+            # an oversized request takes about 0.3 s or more to refuse: never re-sent
+            response, seconds = timed_call(
+                caller, case.service, 30.0,
+                resend_after_sec=None if rw.extreme_size(case) else 1.0, **case.fields)
             latencies.append(seconds)
             verdict = rw.judge(case, response)
             if rw.is_failure(verdict):
@@ -393,6 +405,8 @@ def test_load_concurrent_clients(node_process, caller, traffic):
         timeouts=sum(r['timeouts'] for r in results),
         timeout_services=[x for r in results for x in r['timeout_services']],
         timeouts_answered_when_resent=sum(r['resend_answered'] for r in results),
+        resends=sum(r['resends'] for r in results),
+        resent_services=[r['resent_services'] for r in results if r['resends']],
         seconds=round(seconds, 1),
         calls_per_s=round(total / seconds, 1), node_cpu_percent=round(100 * cpu / seconds, 1),
         idle_latency_ms=percentiles(idle),
@@ -402,7 +416,7 @@ def test_load_concurrent_clients(node_process, caller, traffic):
             max=max(r['latency_ms']['max'] for r in results)),
         seeded_calls=sum(r['by_service']['sample_orientations'] for r in results),
         seeds_with_one_answer=sum(digests.get(k) == {v} for k, v in baseline.items()),
-        warmup_lost_first_answers=sum(len(r['warmup_lost']) for r in results),
+        warm_up_resends=sum(sum(r['warm_up_resends'].values()) for r in results),
         rss_mb_start_end_max=[round(rss_mb[0], 1), round(rss_mb[-1], 1), round(max(rss_mb), 1)],
         first_failures=[f for r in results for f in r['first_failures']][:10])
     if not traffic.exact:
@@ -414,6 +428,9 @@ def test_load_concurrent_clients(node_process, caller, traffic):
         figures['rss_samples'] = len(rss)
     FIGURES[f'load_{traffic.name}'] = figures
     assert figures['failures'] == 0 and figures['timeouts'] == 0, figures['first_failures']
+    assert figures['resends'] == 0, figures['resent_services']  # no answer lost or slow (> 1 s)
+    for r in results:  # a worker's warm-up may lose one first exchange per service, no more
+        assert all(count <= 1 for count in r['warm_up_resends'].values()), r['warm_up_resends']
     if traffic.exact:
         assert total == calls * traffic.workers
     else:
@@ -440,7 +457,8 @@ def test_killed_client_leaves_node_serving(node_process, caller):
         # each, to a reader DDS drops only at its lease expiry): the first call goes to the
         # flooded service itself, with time for that, so that the recovery is what it measures.
         start = time.monotonic()
-        response, seconds = timed_call(caller, 'sample_orientations', 30.0, count=10, seed=1)
+        response, seconds = timed_call(caller, 'sample_orientations', 30.0,
+                                       resend_after_sec=None, count=10, seed=1)
         assert response.success and len(response.poses.poses) == 10, response.message
         first = [seconds]
         recovered = time.monotonic() - start
@@ -503,6 +521,8 @@ def test_restarted_node_is_found_again(ros):
                 worker_found = time.monotonic() - start
                 result = json.loads(w.expect(60.0))
                 assert result['failures'] == 0 and result['calls'] == 50, result
+                assert result['resends'] == 0, result['resent_services']
+                assert all(count <= 1 for count in result['warm_up_resends'].values()), result
                 assert other.wait_for_service('quaternion_to_matrix', 30.0)
                 warm_up(other, 'restart_old_client')
                 old_client = time.monotonic() - start
@@ -511,7 +531,8 @@ def test_restarted_node_is_found_again(ros):
     FIGURES['restart'] = dict(waiting_worker_found_s=round(worker_found, 2),
                               old_client_answered_s=round(old_client, 2),
                               worker_calls=result['calls'], worker_failures=result['failures'],
-                              worker_warmup_lost=result['warmup_lost'])
+                              worker_warm_up_resends=result['warm_up_resends'],
+                              worker_resends=result['resends'])
 
 
 # ------------------------------------------------------------------ limits
@@ -537,7 +558,8 @@ def test_count_above_max_is_refused_without_allocating(node_process, caller):
     rss_after, peak_after = node_memory(node_process.pid)
     assert rss_after - rss_before < 2 * MB, (rss_before, rss_after)
     assert peak_after - peak_before < 2 * MB, (peak_before, peak_after)
-    response, seconds = timed_call(caller, 'sample_orientations', 30.0, count=MAX_COUNT, seed=1)
+    response, seconds = timed_call(caller, 'sample_orientations', 30.0, resend_after_sec=None,
+                                   count=MAX_COUNT, seed=1)
     rw._check_samples(response, MAX_COUNT)
     assert seconds < 5.0
     FIGURES['count_limit'] = dict(
@@ -588,20 +610,22 @@ def test_lists_at_and_above_the_limit(node_process, caller, big_quaternions):
     quats, msgs = big_quaternions
     seconds = {}
     response, seconds['compose_100000'] = timed_call(
-        caller, 'compose_orientations', orientations=msgs)
+        caller, 'compose_orientations', resend_after_sec=None, orientations=msgs)
     assert response.success, response.message
     rw._same_rotation(from_msg(response.orientation), rw.scipy_product(quats).as_quat(),
                       atol=1e-8)
     cluster = (Rotation.from_quat(quats[0]) * Rotation.from_rotvec(
         Rotation.from_quat(quats).as_rotvec() * 0.1)).as_quat()
     response, seconds['average_100000'] = timed_call(
-        caller, 'average_orientations', orientations=[to_msg(q) for q in cluster])
+        caller, 'average_orientations', resend_after_sec=None,
+        orientations=[to_msg(q) for q in cluster])
     assert response.success, response.message
     rw._same_rotation(from_msg(response.orientation),
                       Rotation.from_quat(cluster).mean().as_quat(), atol=1e-8)
     query = rw.unit_quaternion(np.random.default_rng(13))
     response, seconds['nearest_100000'] = timed_call(
-        caller, 'nearest_orientation', query=to_msg(query), candidates=msgs)
+        caller, 'nearest_orientation', resend_after_sec=None, query=to_msg(query),
+        candidates=msgs)
     assert response.success, response.message
     angles = (Rotation.from_quat(quats).inv() * Rotation.from_quat(query)).magnitude()
     assert response.index == int(np.argmin(angles))
@@ -613,7 +637,8 @@ def test_lists_at_and_above_the_limit(node_process, caller, big_quaternions):
     for service, fields in (('compose_orientations', dict(orientations=over)),
                             ('average_orientations', dict(orientations=over)),
                             ('nearest_orientation', dict(candidates=over))):
-        response, seconds[f'{service}_100001'] = timed_call(caller, service, **fields)
+        response, seconds[f'{service}_100001'] = timed_call(caller, service,
+                                                            resend_after_sec=None, **fields)
         assert not response.success
         assert 'max_sample_count' in response.message and '100001' in response.message
     assert node_process.alive()
