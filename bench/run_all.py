@@ -19,7 +19,7 @@ Usage (from the repository root, workspace built and sourced; ``make bench`` doe
 
     python bench/run_all.py            # everything, a few minutes
     python bench/run_all.py --quick    # smoke run: fewer repeats, N up to 1e5
-    python bench/run_all.py --parts library,poses   # a subset: library, poses, ros, sets
+    python bench/run_all.py --parts library,poses   # a subset: library, poses, ros, sets, timing
     python bench/run_all.py --parts sets   # only part 5: replaces its section in RESULTS.md
 
 Every ROS process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and this run's
@@ -38,7 +38,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import common  # noqa: E402 - after the path set-up
 from common import fmt_time, percentile, ratio  # noqa: E402
 
-PARTS = ('poses', 'library', 'ros', 'sets')
+PARTS = ('poses', 'library', 'ros', 'sets', 'timing')
 # Part 5 sits between these markers, so that it can be re-run alone.
 SETS_BEGIN, SETS_END = '<!-- part 5: begin -->', '<!-- part 5: end -->'
 
@@ -346,7 +346,7 @@ def main():
     _log(f"quat_tools benchmarks on {info['cpu']} ({info['cores']} cores), "
          f"ROS_DOMAIN_ID={info['domain']}{' (quick)' if args.quick else ''}")
     sections, misses = [], []
-    poses = library = ros = sets = None
+    poses = library = ros = sets = timing = None
     if 'poses' in parts:
         _log('part 3a: PoseArray construction (in process)')
         import bench_poses
@@ -368,6 +368,10 @@ def main():
         sets = bench_sets.run(args.quick, _log)
         bench_sets.plot(sets, args.sets_plot)
         _log(f'  wrote {args.sets_plot}')
+    if 'timing' in parts:
+        _log('part 6: the time targets of the former test assertions')
+        import bench_timing
+        timing = bench_timing.run(args.quick, _log)
 
     if library:
         lines, lib_misses = library_section(library, args.quick)
@@ -393,6 +397,10 @@ def main():
         lines, sets_misses = bench_sets.section(sets)
         sections.append([SETS_BEGIN] + lines + [SETS_END])
         misses += [f'part 5: {m}' for m in sets_misses]
+    if timing:
+        lines, timing_misses = bench_timing.section(timing)
+        sections.append(lines)
+        misses += [f'part 6: {m}' for m in timing_misses]
     elapsed = time.monotonic() - started
     if parts == ['sets'] and Path(args.output).exists():
         _splice_sets(Path(args.output), sections[0], sets_misses, info, elapsed)

@@ -302,6 +302,7 @@ def test_fuzz_bad_requests_interleaved_with_good(node_process, caller, scale):
     failures, latencies = [], []
     n_good = 0
     start = time.monotonic()
+    # A deadline that means "hung" (the fuzz takes 15-40 s), not a time target
     deadline = start + 150.0 * scale
     for i, bad in enumerate(plan):
         assert time.monotonic() < deadline, f'fuzz too slow: {i} of {n_bad} in the time'
@@ -474,7 +475,12 @@ def test_killed_client_leaves_node_serving(node_process, caller):
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_signal_stops_node_cleanly(ros, sig):
-    """SIGINT / SIGTERM, idle and with requests in flight: exit code 0 within 2 s."""
+    """
+    SIGINT / SIGTERM, idle and with requests in flight: exit code 0, no traceback.
+
+    How soon is a target of bench part 6 (< 2 s; about 0.2 s); test_node_signals.py tells a
+    stop at once from one at the end of a wait. Here 10 s means "hung".
+    """
     times = {}
     for busy in (False, True):
         name = unique_name(f'{sig.name.lower()}_{int(busy)}')
@@ -491,14 +497,13 @@ def test_signal_stops_node_cleanly(ros, sig):
             start = time.monotonic()
             process.process.send_signal(sig)
             try:
-                code = process.process.wait(5.0)
+                code = process.process.wait(10.0)
             except subprocess.TimeoutExpired:
                 code = None
             elapsed = time.monotonic() - start
             output = process.output()
         times['busy' if busy else 'idle'] = dict(seconds=round(elapsed, 3), exit_code=code)
         assert code == 0, f'{sig.name} ({"busy" if busy else "idle"}) -> {code}: {output}'
-        assert elapsed < 2.0, f'{sig.name} took {elapsed:.2f} s'
         assert 'Traceback' not in output, output
     FIGURES[f'shutdown_{sig.name}'] = times
 
@@ -538,7 +543,13 @@ def test_restarted_node_is_found_again(ros):
 # ------------------------------------------------------------------ limits
 
 def test_count_above_max_is_refused_without_allocating(node_process, caller):
-    """uint32-max counts and steps: refused fast, node RSS and peak RSS do not move."""
+    """
+    uint32-max counts and steps: refused, node RSS and peak RSS do not move.
+
+    The refusal time target (< 0.5 s, about 1-10 ms) is in bench part 6; the 10 s bound here
+    means the node computed before it refused (10^6 poses take about 10-40 s), and the 100 000
+    samples (1-4 s) have only the call's 120 s deadline.
+    """
     checked_calls(caller, np.random.default_rng(1), 5)
     rss_before, peak_before = node_memory(node_process.pid)
     answers = {}
@@ -553,15 +564,14 @@ def test_count_above_max_is_refused_without_allocating(node_process, caller):
         response, seconds = timed_call(caller, service, 10.0, **fields)
         assert not response.success and word in response.message, response.message
         assert 'internal error' not in response.message
-        assert seconds < 0.5, f'{service} {fields} took {seconds:.3f} s to refuse'
+        assert seconds < 10.0, f'{service} {fields} took {seconds:.3f} s to refuse'
         answers[f'{service}:{fields}'] = round(seconds * 1e3, 2)
     rss_after, peak_after = node_memory(node_process.pid)
     assert rss_after - rss_before < 2 * MB, (rss_before, rss_after)
     assert peak_after - peak_before < 2 * MB, (peak_before, peak_after)
-    response, seconds = timed_call(caller, 'sample_orientations', 30.0, resend_after_sec=None,
+    response, seconds = timed_call(caller, 'sample_orientations', 120.0, resend_after_sec=None,
                                    count=MAX_COUNT, seed=1)
     rw._check_samples(response, MAX_COUNT)
-    assert seconds < 5.0
     FIGURES['count_limit'] = dict(
         refusal_ms=answers, rss_mb=[round(rss_before / MB, 2), round(rss_after / MB, 2)],
         peak_rss_mb=[round(peak_before / MB, 2), round(peak_after / MB, 2)],
@@ -606,7 +616,12 @@ def big_quaternions():
 
 
 def test_lists_at_and_above_the_limit(node_process, caller, big_quaternions):
-    """100 000 orientations: compose/average/nearest answer right in seconds; 100 001 refused."""
+    """
+    100 000 orientations: compose/average/nearest answer right; 100 001 refused.
+
+    Their times (about 0.3-1.5 s; target < 10 s) are measured by bench part 6; each call here
+    has only its 30 s deadline ("hung").
+    """
     quats, msgs = big_quaternions
     seconds = {}
     response, seconds['compose_100000'] = timed_call(
@@ -631,8 +646,6 @@ def test_lists_at_and_above_the_limit(node_process, caller, big_quaternions):
     assert response.index == int(np.argmin(angles))
     assert math.isclose(response.angle, angles.min(), abs_tol=1e-9)
     np.testing.assert_allclose(response.angles, angles, atol=1e-9)
-    for name, value in seconds.items():
-        assert value < 10.0, f'{name} took {value:.1f} s'
     over = msgs + [Quaternion()]
     for service, fields in (('compose_orientations', dict(orientations=over)),
                             ('average_orientations', dict(orientations=over)),
