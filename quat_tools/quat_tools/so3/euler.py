@@ -20,7 +20,10 @@ the order the rotations are applied, angles in the order of the letters), or ``'
 (extrinsic) / ``'XYZ'`` (intrinsic) as in scipy; the middle angle at a singular value is gimbal
 lock (third angle 0).
 
-Imports: :mod:`._common`, :mod:`._angles`.
+The single-rotation float kernels ``_euler_to_quat_floats``, ``_quat_to_euler_floats`` and
+``_matrix_to_euler_floats`` are also what :mod:`quat_tools.transformations` calls per rotation.
+
+Imports: :mod:`._common`, :mod:`._angles`, :mod:`.matrices`.
 """
 
 import math
@@ -33,6 +36,7 @@ from ._common import (
     _canonicalize_unit, _check_finite, _float_moderate, _moderate_quat, _single_floats,
     _stack_last)
 from ._angles import _array_half_cos_sin, _float_half_cos_sin
+from .matrices import _orthogonality_error, _det3_entries, _REFINE_LIMITS, _shepperd_rows
 
 
 # Middle Euler angle this close to its singular values counts as gimbal lock
@@ -176,12 +180,11 @@ def euler_to_quat(angles, axes='sxyz'):
        (axis-angle to quaternion and composition by quaternion product).
 
     """
-    i, j, k, m, eps, proper, extrinsic, _ = _intrinsic_setup(axes)
-    order = (2, 1, 0) if extrinsic else (0, 1, 2)
     single = _single_floats(angles, 3, allow_zero=True)
     if single is not None:
-        q = _euler_quat_components(_FLOAT_OPS, *(single[n] for n in order), i, j, m, eps, proper)
-        return np.array(_canonical_floats(q))
+        return np.array(_canonical_floats(_euler_to_quat_floats(*single, axes)))
+    i, j, k, m, eps, proper, extrinsic, _ = _intrinsic_setup(axes)
+    order = (2, 1, 0) if extrinsic else (0, 1, 2)
     a = _as_array(angles, 'angles', (3,))
     _check_finite(a, 'angles')
 
@@ -192,6 +195,47 @@ def euler_to_quat(angles, axes='sxyz'):
         return _canonicalize_unit(_stack_last(q, (len(block),)))
 
     return _blockwise(kernel, a, (4,))
+
+
+def _euler_to_quat_floats(t1, t2, t3, axes):
+    """
+    Quaternion [x, y, z, w] of three float angles: the product of the half-angle turns.
+
+    Not canonical: ``w`` is that of ``e_a(t1) e_b(t2) e_c(t3)`` (intrinsic order) with every
+    ``e(t) = cos(t/2) + sin(t/2) n``, the sign transforms3d and tf return.
+    """
+    i, j, k, m, eps, proper, extrinsic, _ = _intrinsic_setup(axes)
+    if extrinsic:
+        t1, t3 = t3, t1
+    return _euler_quat_components(_FLOAT_OPS, t1, t2, t3, i, j, m, eps, proper)
+
+
+def _quat_to_euler_floats(q, axes):
+    """Euler angles and gimbal lock flag ``(t1, t2, t3, lock)`` of 4 finite floats, not all 0."""
+    setup = _intrinsic_setup(axes)
+    i, j, m = setup[0], setup[1], setup[3]
+    # Only ratios of the components matter: no normalization, whose rounding the
+    # cancellations near gimbal lock would amplify.
+    q = _float_moderate(q)
+    return _euler_from_components(_FLOAT_OPS, q[3], q[i], q[j], q[m], *setup[4:])
+
+
+def _matrix_to_euler_floats(m, axes):
+    """
+    Euler angles ``(t1, t2, t3, lock)`` of a rotation matrix given as 9 floats, or None.
+
+    None unless the matrix is a rotation to within rounding (det > 0, orthogonality error
+    <= 2**-50); then Shepperd's pivot row of ``K = 4 q q^T`` is the quaternion scaled by
+    ``4 |q_i|`` (between 1 and 4), and only its ratios matter.
+    """
+    if not (_det3_entries(*m) > 0.0 and _orthogonality_error(_FLOAT_OPS, m) <= _REFINE_LIMITS[0]):
+        return None
+    rows = _shepperd_rows(*m)
+    pivot = max(range(4), key=lambda n: rows[n][n])
+    setup = _intrinsic_setup(axes)
+    q = rows[pivot]
+    return _euler_from_components(
+        _FLOAT_OPS, q[3], q[setup[0]], q[setup[1]], q[setup[3]], *setup[4:])
 
 
 def _wrap_angle(ops, angle):
@@ -258,11 +302,7 @@ def quat_to_euler(q, axes='sxyz', return_gimbal_lock=False):
     setup = (eps, proper, extrinsic, negative_middle)
     single = _single_floats(q, 4)
     if single is not None:
-        # Only ratios of the components matter: no normalization, whose rounding the
-        # cancellations near gimbal lock would amplify.
-        unit = _float_moderate(single)
-        first, middle, third, lock = _euler_from_components(
-            _FLOAT_OPS, unit[3], unit[i], unit[j], unit[m], *setup)
+        first, middle, third, lock = _quat_to_euler_floats(single, axes)
         angles = np.array([first, middle, third])
         return (angles, np.bool_(lock)) if return_gimbal_lock else angles
     q = _moderate_quat(q, 'q')
