@@ -23,7 +23,7 @@ lock (third angle 0).
 The single-rotation float kernels ``_euler_to_quat_floats``, ``_quat_to_euler_floats`` and
 ``_matrix_to_euler_floats`` are also what :mod:`quat_tools.transformations` calls per rotation.
 
-Imports: :mod:`._common`, :mod:`._angles`, :mod:`.matrices`.
+Imports: :mod:`._common`, :mod:`._angles`.
 """
 
 import math
@@ -36,7 +36,6 @@ from ._common import (
     _canonicalize_unit, _check_finite, _float_moderate, _moderate_quat, _single_floats,
     _stack_last)
 from ._angles import _array_half_cos_sin, _float_half_cos_sin
-from .matrices import _orthogonality_error, _det3_entries, _REFINE_LIMITS, _shepperd_rows
 
 
 # Middle Euler angle this close to its singular values counts as gimbal lock
@@ -222,20 +221,47 @@ def _quat_to_euler_floats(q, axes):
 
 def _matrix_to_euler_floats(m, axes):
     """
-    Euler angles ``(t1, t2, t3, lock)`` of a rotation matrix given as 9 floats, or None.
+    Euler angles ``(t1, t2, t3)`` of a matrix given as 9 floats (row major), or None.
 
-    None unless the matrix is a rotation to within rounding (det > 0, orthogonality error
-    <= 2**-50); then Shepperd's pivot row of ``K = 4 q q^T`` is the quaternion scaled by
-    ``4 |q_i|`` (between 1 and 4), and only its ratios matter.
+    For a static (extrinsic) 4-letter name ``'sabc'`` (``R = R_c(t3) R_b(t2) R_a(t1)``), by
+    atan2 of the entries (transforms3d's formulas, exact to an ulp or two for the float
+    entries as given and invariant under a positive scale factor), with ``e = +-1`` the sign
+    of the axes' permutation and ``m`` the third axis of a proper sequence ``'saba'``::
+
+        Tait-Bryan:  t1 = atan2(R_cb, R_cc), t2 = atan2(-R_ca, hypot(R_aa, R_ba)),
+                     t3 = atan2(R_ba, R_aa)
+        proper:      t1 = atan2(R_ab, R_am), t2 = atan2(hypot(R_ab, R_am), R_aa),
+                     t3 = atan2(R_ba, -R_ma)
+
+    all three negated for ``e < 0``.  None within 1e-7 of gimbal lock (the hypot small) and for
+    non-finite entries: there :func:`_quat_to_euler_floats` of the matrix's quaternion
+    decides the lock and sets the third angle to 0.
     """
-    if not (_det3_entries(*m) > 0.0 and _orthogonality_error(_FLOAT_OPS, m) <= _REFINE_LIMITS[0]):
+    a, b, c = _STATIC_AXES[axes]
+    atan2, hypot = math.atan2, math.hypot
+    if a == c:
+        n = 3 - a - b
+        first, second = m[3 * a + b], m[3 * a + n]
+        across = hypot(first, second)
+        if not across >= _GIMBAL_LOCK_EPS * abs(m[4 * a]):
+            return None
+        angles = (atan2(first, second), atan2(across, m[4 * a]), atan2(m[3 * b + a], -m[3 * n + a]))
+    else:
+        across = hypot(m[4 * a], m[3 * b + a])
+        if not across >= _GIMBAL_LOCK_EPS * abs(m[3 * c + a]):
+            return None
+        angles = (atan2(m[3 * c + b], m[4 * c]), atan2(-m[3 * c + a], across),
+                  atan2(m[3 * b + a], m[4 * a]))
+    if not math.isfinite(angles[0] + angles[1] + angles[2]):
         return None
-    rows = _shepperd_rows(*m)
-    pivot = max(range(4), key=lambda n: rows[n][n])
-    setup = _intrinsic_setup(axes)
-    q = rows[pivot]
-    return _euler_from_components(
-        _FLOAT_OPS, q[3], q[setup[0]], q[setup[1]], q[setup[3]], *setup[4:])
+    if (a, b, 3 - a - b) not in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+        return -angles[0], -angles[1], -angles[2]
+    return angles
+
+
+# The axes (a, b, c) of each static 4-letter name, in the order the rotations apply.
+_STATIC_AXES = {axes: tuple('xyz'.index(letter) for letter in axes[1:])
+                for axes in _TF_AXES if axes[0] == 's'}
 
 
 def _wrap_angle(ops, angle):

@@ -91,10 +91,11 @@ def _quaternion_floats(quaternion, name='quaternion'):
     values = quaternion.tolist() if type(quaternion) is numpy.ndarray else quaternion
     if type(values) in (list, tuple) and len(values) == 4:
         try:
-            values = [float(v) for v in values]
+            x, y, z, w = values = [float(v) for v in values]
         except (TypeError, ValueError):
             values = None
-        if values is not None and math.isfinite(math.fsum(map(abs, values))):
+        # A non-finite sum: non-finite values (or an overflow, checked below).
+        if values is not None and math.isfinite(x + y + z + w):
             return values if any(values) else None
     a = _as_array(quaternion, name, (4,))
     if a.ndim != 1:
@@ -108,17 +109,22 @@ def _block_floats(matrix, name='matrix'):
     """
     Return the upper-left 3x3 block of a 3x3 or 4x4 matrix as 9 floats (row major).
 
-    Raises ValueError (naming `name`) for other shapes or non-finite values.
+    Not checked finite: the so3 float kernels reject non-finite values (their comparisons
+    fail), and the array paths check with :func:`_finite_block`.
     """
-    if type(matrix) is not numpy.ndarray or matrix.dtype != numpy.float64:
+    if type(matrix) is not numpy.ndarray:
         matrix = numpy.asarray(matrix, dtype=numpy.float64)
     if matrix.shape not in ((4, 4), (3, 3)):
         raise ValueError(f'Expected `{name}` to have shape (4, 4) or (3, 3), got {matrix.shape}.')
     rows = matrix[:3, :3].tolist()
-    values = rows[0] + rows[1] + rows[2]
-    if not math.isfinite(math.fsum(map(abs, values))):
-        _check_finite(matrix[:3, :3], name)
-    return values
+    return rows[0] + rows[1] + rows[2]
+
+
+def _finite_block(values, name='matrix'):
+    """Return 9 floats as a (3, 3) array, or raise ValueError if some is not finite."""
+    block = numpy.array(values, dtype=numpy.float64).reshape(3, 3)
+    _check_finite(block, name)
+    return block
 
 
 def _homogeneous(r, t=(0.0, 0.0, 0.0)):
@@ -136,24 +142,40 @@ def _vector3(v, name):
     return a
 
 
-def _split_affine(block):
+def _split_affine(values):
     """
     Return ``(R, zoom, shear)`` with ``block = R diag(zoom) S``, the tf/transforms3d convention.
 
-    ``S = [[1, s0, s1], [0, 1, s2], [0, 0, 1]]``, ``R`` a rotation (det +1): where ``block`` has
-    det < 0 the first zoom is negative.  Householder QR of ``block`` itself, which keeps the
-    accuracy a Cholesky factor of ``block^T block`` (what transforms3d does) loses for
-    ill-conditioned blocks.  Raises ValueError for a singular block.
+    `values`: the 9 finite floats of ``block`` (row major); ``R`` (9 floats, row major) is a
+    rotation (det +1), with the first zoom negative where ``block`` has det < 0, and
+    ``S = [[1, s0, s1], [0, 1, s2], [0, 0, 1]]``.  Gram-Schmidt on the columns, each step
+    repeated once ("twice is enough"), i.e. the QR factorization of ``block`` itself, which
+    keeps the accuracy a Cholesky factor of ``block^T block`` (what transforms3d does) loses
+    on ill-conditioned blocks.  Raises ValueError for a singular block.
     """
-    q, upper = numpy.linalg.qr(block)
-    signs = numpy.where(numpy.diagonal(upper) < 0.0, -1.0, 1.0)
-    q *= signs
-    upper *= signs[:, None]
-    zoom = numpy.diagonal(upper).copy()
-    if not (numpy.abs(zoom) > _EPS * numpy.abs(upper).max(initial=0.0)).all():
-        raise ValueError(f'Expected `matrix` to be non-singular, got zooms {zoom.tolist()}.')
-    shear = numpy.array((upper[0, 1] / zoom[0], upper[0, 2] / zoom[0], upper[1, 2] / zoom[1]))
-    if numpy.linalg.det(q) < 0.0:
+    columns = [values[0::3], values[1::3], values[2::3]]
+    basis, upper = [], [[0.0] * 3 for _ in range(3)]
+    for j, column in enumerate(columns):
+        v = list(column)
+        for _ in range(2):
+            for i, e in enumerate(basis):
+                dot = e[0] * v[0] + e[1] * v[1] + e[2] * v[2]
+                upper[i][j] += dot
+                v = [v[0] - dot * e[0], v[1] - dot * e[1], v[2] - dot * e[2]]
+        length = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+        scale = max(map(abs, column))
+        if not length > _EPS * scale or not math.isfinite(length):
+            raise ValueError(
+                f'Expected `matrix` to be non-singular, got column {j} of its 3x3 block '
+                'dependent on the previous ones.')
+        upper[j][j] = length
+        basis.append([v[0] / length, v[1] / length, v[2] / length])
+    zoom = [upper[0][0], upper[1][1], upper[2][2]]
+    shear = [upper[0][1] / zoom[0], upper[0][2] / zoom[0], upper[1][2] / zoom[1]]
+    e0, e1, e2 = basis
+    if e0[0] * (e1[1] * e2[2] - e1[2] * e2[1]) - e0[1] * (e1[0] * e2[2] - e1[2] * e2[0]) \
+            + e0[2] * (e1[0] * e2[1] - e1[1] * e2[0]) < 0.0:
         zoom[0] = -zoom[0]
-        q[:, 0] = -q[:, 0]
-    return q, zoom, shear
+        e0 = [-e0[0], -e0[1], -e0[2]]
+    rotation = [e0[0], e1[0], e2[0], e0[1], e1[1], e2[1], e0[2], e1[2], e2[2]]
+    return rotation, numpy.array(zoom), numpy.array(shear)

@@ -132,7 +132,15 @@ class Arcball(object):
 
 
 def arcball_map_to_sphere(point, center, radius):
-    """Return the unit sphere point under window `point` (outside the ball: on its rim)."""
+    """
+    Return the unit sphere point under window `point` (outside the ball: on its rim).
+
+    >>> arcball_map_to_sphere([320, 320], [320, 320], 320).tolist()
+    [0.0, 0.0, 1.0]
+    >>> arcball_map_to_sphere([960, 320], [320, 320], 320).tolist()
+    [1.0, 0.0, 0.0]
+
+    """
     x = (point[0] - center[0]) / radius
     y = (center[1] - point[1]) / radius
     n2 = x * x + y * y
@@ -143,7 +151,13 @@ def arcball_map_to_sphere(point, center, radius):
 
 
 def arcball_constrain_to_axis(point, axis):
-    """Return the unit sphere point nearest `point` on the great circle normal to unit `axis`."""
+    """
+    Return the unit sphere point nearest `point` on the great circle normal to unit `axis`.
+
+    >>> arcball_constrain_to_axis([0.0, 0.6, 0.8], [0.0, 1.0, 0.0]).tolist()
+    [0.0, 0.0, 1.0]
+
+    """
     v = numpy.array(point, dtype=numpy.float64)
     a = numpy.array(axis, dtype=numpy.float64)
     v -= a * numpy.dot(a, v)
@@ -158,7 +172,13 @@ def arcball_constrain_to_axis(point, axis):
 
 
 def arcball_nearest_axis(point, axes):
-    """Return the axis of `axes` whose great circle passes nearest `point`."""
+    """
+    Return the axis of `axes` whose great circle passes nearest `point`.
+
+    >>> arcball_nearest_axis([0.0, 0.0, 1.0], [[0, 0, 1], [1, 0, 0]])
+    [1, 0, 0]
+
+    """
     point = numpy.asarray(point, dtype=numpy.float64)
     nearest, best = None, -1.0
     for axis in axes:

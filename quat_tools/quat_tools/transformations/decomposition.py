@@ -32,11 +32,9 @@ import math
 import numpy
 
 from .. import so3
+from ..so3._common import _check_finite
 from ._common import _split_affine, _vector3
 from .rotations import euler_from_matrix, euler_matrix
-
-_AFFINE_ROW = (0.0, 0.0, 0.0, 1.0)
-
 
 def decompose_matrix(matrix):
     """
@@ -61,19 +59,22 @@ def decompose_matrix(matrix):
     True
 
     """
-    matrix = numpy.array(matrix, dtype=numpy.float64)
+    matrix = numpy.asarray(matrix, dtype=numpy.float64)
     if matrix.shape != (4, 4):
         raise ValueError(f'Expected `matrix` to have shape (4, 4), got {matrix.shape}.')
-    so3.orthogonality_error(matrix[:3, :3])  # validation: finite entries
+    rows = matrix.tolist()
+    if not math.isfinite(math.fsum(map(abs, rows[0] + rows[1] + rows[2] + rows[3]))):
+        _check_finite(matrix, 'matrix')
     perspective = None
-    if matrix[3].tolist() != list(_AFFINE_ROW):
+    if rows[3] != [0.0, 0.0, 0.0, 1.0]:
         # M = P A with A affine: the first three rows of M are those of A.
         affine = matrix.copy()
-        affine[3] = _AFFINE_ROW
+        affine[3] = (0.0, 0.0, 0.0, 1.0)
         perspective = numpy.linalg.solve(affine.T, matrix[3])
-        matrix = affine
-    rotation, scale, shear = _split_affine(matrix[:3, :3])
-    return scale, shear, euler_from_matrix(rotation), matrix[:3, 3].copy(), perspective
+    rotation, scale, shear = _split_affine(rows[0][:3] + rows[1][:3] + rows[2][:3])
+    translation = numpy.array((rows[0][3], rows[1][3], rows[2][3]))
+    return scale, shear, euler_from_matrix(numpy.array(rotation).reshape(3, 3)), translation, \
+        perspective
 
 
 def compose_matrix(scale=None, shear=None, angles=None, translate=None, perspective=None):

@@ -134,20 +134,23 @@ def quaternion_slerp(quat0, quat1, fraction, spin=0, shortestpath=True):
         return numpy.array(q0)
     if fraction == 1.0:
         return numpy.array(q1)
-    d = q0[0] * q1[0] + q0[1] * q1[1] + q0[2] * q1[2] + q0[3] * q1[3]
+    x0, y0, z0, w0 = q0
+    x1, y1, z1, w1 = q1
+    d = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
     if abs(abs(d) - 1.0) < _EPS:
         return numpy.array(q0)
     if shortestpath and d < 0.0:
-        q1 = [-c for c in q1]
-    difference = math.sqrt(sum((a - b) ** 2 for a, b in zip(q0, q1)))
-    total = math.sqrt(sum((a + b) ** 2 for a, b in zip(q0, q1)))
-    angle = 2.0 * math.atan2(difference, total) + spin * math.pi
+        x1, y1, z1, w1 = -x1, -y1, -z1, -w1
+    dx, dy, dz, dw = x0 - x1, y0 - y1, z0 - z1, w0 - w1
+    sx, sy, sz, sw = x0 + x1, y0 + y1, z0 + z1, w0 + w1
+    angle = 2.0 * math.atan2(math.sqrt(dx * dx + dy * dy + dz * dz + dw * dw),
+                             math.sqrt(sx * sx + sy * sy + sz * sz + sw * sw)) + spin * math.pi
     if abs(angle) < _EPS:
         return numpy.array(q0)
     scale = 1.0 / math.sin(angle)
-    w0 = math.sin((1.0 - fraction) * angle) * scale
-    w1 = math.sin(fraction * angle) * scale
-    return numpy.array([w0 * a + w1 * b for a, b in zip(q0, q1)])
+    a = math.sin((1.0 - fraction) * angle) * scale
+    b = math.sin(fraction * angle) * scale
+    return numpy.array((a * x0 + b * x1, a * y0 + b * y1, a * z0 + b * z1, a * w0 + b * w1))
 
 
 def _unit_floats(quaternion, name):

@@ -39,8 +39,8 @@ from ..so3._common import _float_split_norm
 from ..so3.euler import _euler_to_quat_floats, _matrix_to_euler_floats, _quat_to_euler_floats
 from ..so3.matrices import _clip_unit_floats, _float_entries, _matrix_to_quat_floats
 from ._common import (
-    _AXES2TUPLE, _axes_name, _block_floats, _homogeneous, _quaternion_floats, _split_affine,
-    _vector3)
+    _AXES2TUPLE, _axes_name, _block_floats, _finite_block, _homogeneous, _quaternion_floats,
+    _split_affine, _vector3)
 from .quaternions import random_quaternion
 
 # tf reads a rotating-frame name as the static one with the axes reversed and the angles
@@ -87,12 +87,13 @@ def euler_from_matrix(matrix, axes='sxyz'):
     (``[-pi, 0]`` for ``'sxzx'``, ``'syxy'``, ``'szyz'`` and their ``'r'`` forms).  At gimbal
     lock the third angle of a static name and the first of a rotating one is 0, as in tf.
 
-    Here the angles come from Shepperd's quaternion of the matrix by a direct method, accurate
-    to a few eps everywhere; tf's atan2 of matrix entries loses up to half the digits of the
-    first and third angles near gimbal lock, and tf detects the lock only within 4 eps of it
-    where this detects it within 1e-7 rad.  A noisy rotation (orthogonality error up to 1e-3)
-    stands for its nearest rotation; a block with scale or shear for its rotation part
-    (as :func:`decompose_matrix` splits it), as tf reads it.
+    Away from gimbal lock the angles are tf's atan2 of the entries (an ulp or two from the
+    exact angles of the matrix as given).  tf treats a matrix as locked only within 4 eps of
+    the lock and there returns first and third angles made of rounding noise (only their sum
+    or difference is defined); here, within 1e-7 rad of the lock the lock is declared and the
+    angles come from Shepperd's quaternion of the matrix (a noisy rotation, orthogonality
+    error up to 1e-3, stands for its nearest rotation; a block with scale or shear for its
+    rotation part, as :func:`decompose_matrix` splits it).
 
     >>> R0 = euler_matrix(1, 2, 3, 'syxz')
     >>> al, be, ga = euler_from_matrix(R0, 'syxz')
@@ -107,7 +108,7 @@ def euler_from_matrix(matrix, axes='sxyz'):
     static = _STATIC_NAMES[name]
     values = _block_floats(matrix)
     angles = _matrix_to_euler_floats(values, static)
-    if angles is None:
+    if angles is None:  # near gimbal lock, or non-finite entries (the error)
         angles = _quat_to_euler_floats(_rotation_quat(values), static)
     return _ordered(name, angles)
 
@@ -203,10 +204,14 @@ def _rotation_quat(values):
     fast = _matrix_to_quat_floats(values, math.inf)
     if fast is not None:
         return fast[0]
-    block = numpy.array(values).reshape(3, 3)
+    block = _finite_block(values)
     if not (numpy.linalg.det(block) > 0.0
             and so3.orthogonality_error(block) <= _ROTATION_TOLERANCE):
-        block = _split_affine(block)[0]
+        values = _split_affine(values)[0]
+        fast = _matrix_to_quat_floats(values, math.inf)
+        if fast is not None:
+            return fast[0]
+        block = numpy.array(values).reshape(3, 3)
     return so3.matrix_to_quat(block, tolerance=math.inf).tolist()
 
 
