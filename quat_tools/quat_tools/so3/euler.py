@@ -209,17 +209,21 @@ def _euler_to_quat_floats(t1, t2, t3, axes):
     return _euler_quat_components(_FLOAT_OPS, t1, t2, t3, i, j, m, eps, proper)
 
 
-def _quat_to_euler_floats(q, axes):
-    """Euler angles and gimbal lock flag ``(t1, t2, t3, lock)`` of 4 finite floats, not all 0."""
+def _quat_to_euler_floats(q, axes, lock_eps=_GIMBAL_LOCK_EPS):
+    """
+    Euler angles and gimbal lock flag ``(t1, t2, t3, lock)`` of 4 finite floats, not all 0.
+
+    Gimbal lock is declared for a middle angle within `lock_eps` of a singular value.
+    """
     setup = _intrinsic_setup(axes)
     i, j, m = setup[0], setup[1], setup[3]
     # Only ratios of the components matter: no normalization, whose rounding the
     # cancellations near gimbal lock would amplify.
     q = _float_moderate(q)
-    return _euler_from_components(_FLOAT_OPS, q[3], q[i], q[j], q[m], *setup[4:])
+    return _euler_from_components(_FLOAT_OPS, q[3], q[i], q[j], q[m], *setup[4:], lock_eps)
 
 
-def _matrix_to_euler_floats(m, axes):
+def _matrix_to_euler_floats(m, axes, ratio=None):
     """
     Euler angles ``(t1, t2, t3)`` of a matrix given as 9 floats (row major), or None.
 
@@ -233,22 +237,27 @@ def _matrix_to_euler_floats(m, axes):
         proper:      t1 = atan2(R_ab, R_am), t2 = atan2(hypot(R_ab, R_am), R_aa),
                      t3 = atan2(R_ba, -R_ma)
 
-    all three negated for ``e < 0``.  None within 1e-7 of gimbal lock (the hypot small) and for
-    non-finite entries: there :func:`_quat_to_euler_floats` of the matrix's quaternion
-    decides the lock and sets the third angle to 0.
+    all three negated for ``e < 0``.  Only 5 entries are read, so the rounding of a matrix
+    that is not exactly orthogonal moves the first and third angles by up to that error
+    divided by the hypot: near gimbal lock (the hypot below :data:`_ATAN2_RATIO` times the
+    other entry, within about 7 degrees of the lock; `ratio` sets another fraction) and for
+    non-finite entries this returns
+    None, and the caller takes :func:`_quat_to_euler_floats` of the matrix's (nearest
+    rotation's) quaternion, which reproduces the rotation to a few eps.
     """
     a, b, c = _STATIC_AXES[axes]
     atan2, hypot = math.atan2, math.hypot
+    ratio = _ATAN2_RATIO if ratio is None else ratio
     if a == c:
         n = 3 - a - b
         first, second = m[3 * a + b], m[3 * a + n]
         across = hypot(first, second)
-        if not across >= _GIMBAL_LOCK_EPS * abs(m[4 * a]):
+        if not across > ratio * abs(m[4 * a]):
             return None
         angles = (atan2(first, second), atan2(across, m[4 * a]), atan2(m[3 * b + a], -m[3 * n + a]))
     else:
         across = hypot(m[4 * a], m[3 * b + a])
-        if not across >= _GIMBAL_LOCK_EPS * abs(m[3 * c + a]):
+        if not across > ratio * abs(m[3 * c + a]):
             return None
         angles = (atan2(m[3 * c + b], m[4 * c]), atan2(-m[3 * c + a], across),
                   atan2(m[3 * b + a], m[4 * a]))
@@ -257,6 +266,11 @@ def _matrix_to_euler_floats(m, axes):
     if (a, b, 3 - a - b) not in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
         return -angles[0], -angles[1], -angles[2]
     return angles
+
+
+# _matrix_to_euler_floats reads the angles from the entries while the hypot is above this
+# fraction of the other entry (|tan| < 8 from the lock, about 7 degrees).
+_ATAN2_RATIO = 0.125
 
 
 # The axes (a, b, c) of each static 4-letter name, in the order the rotations apply.
@@ -339,13 +353,14 @@ def quat_to_euler(q, axes='sxyz', return_gimbal_lock=False):
     return (angles, result[..., 3] > 0.0) if return_gimbal_lock else angles
 
 
-def _euler_from_components(ops, w, q_i, q_j, q_m, eps, proper, extrinsic, negative_middle):
+def _euler_from_components(ops, w, q_i, q_j, q_m, eps, proper, extrinsic, negative_middle,
+                           lock_eps=_GIMBAL_LOCK_EPS):
     """
     Euler angles (in the order of the axes) and gimbal lock flag.
 
     Of unit quaternions given by the components ``w, q_i, q_j, q_m``, with
     the intrinsic axes and signs of :func:`_intrinsic_setup` (method of
-    :func:`quat_to_euler`).
+    :func:`quat_to_euler`); gimbal lock within `lock_eps` of a singular middle angle.
     """
     a, b, c, d = w, q_i, q_j, eps * q_m
     if not proper:
@@ -356,8 +371,8 @@ def _euler_from_components(ops, w, q_i, q_j, q_m, eps, proper, extrinsic, negati
     sign3 = 1.0 if proper else -eps
     first = alpha + beta
     third = sign3 * (alpha - beta)
-    lock_zero = middle <= _GIMBAL_LOCK_EPS
-    lock_pi = middle >= math.pi - _GIMBAL_LOCK_EPS
+    lock_zero = middle <= lock_eps
+    lock_pi = middle >= math.pi - lock_eps
     lock = lock_zero | lock_pi
     if ops.any(lock):
         # Only alpha (middle ~ 0) or beta (middle ~ pi) is defined: set the

@@ -39,7 +39,7 @@ from ..so3._common import _float_split_norm
 from ..so3.euler import _euler_to_quat_floats, _matrix_to_euler_floats, _quat_to_euler_floats
 from ..so3.matrices import _clip_unit_floats, _float_entries, _matrix_to_quat_floats
 from ._common import (
-    _AXES2TUPLE, _axes_name, _block_floats, _finite_block, _homogeneous, _quaternion_floats,
+    _AXES2TUPLE, _EPS, _axes_name, _block_floats, _finite_block, _homogeneous, _quaternion_floats,
     _split_affine, _vector3)
 from .quaternions import random_quaternion
 
@@ -87,13 +87,14 @@ def euler_from_matrix(matrix, axes='sxyz'):
     (``[-pi, 0]`` for ``'sxzx'``, ``'syxy'``, ``'szyz'`` and their ``'r'`` forms).  At gimbal
     lock the third angle of a static name and the first of a rotating one is 0, as in tf.
 
-    Away from gimbal lock the angles are tf's atan2 of the entries (an ulp or two from the
-    exact angles of the matrix as given).  tf treats a matrix as locked only within 4 eps of
-    the lock and there returns first and third angles made of rounding noise (only their sum
-    or difference is defined); here, within 1e-7 rad of the lock the lock is declared and the
-    angles come from Shepperd's quaternion of the matrix (a noisy rotation, orthogonality
-    error up to 1e-3, stands for its nearest rotation; a block with scale or shear for its
-    rotation part, as :func:`decompose_matrix` splits it).
+    Far from gimbal lock the angles are tf's atan2 of the entries (transforms3d's formulas, in
+    so3), an ulp or two from the exact ones.  Near it (within about 7 degrees) they come from
+    so3's quaternion of the matrix, and still reproduce the rotation to a few eps: tf's atan2
+    of five entries of a matrix that is orthogonal only to rounding does not (a rotation error
+    of 3e-5 rad 1e-12 rad from the lock, 0.03 rad at 1e-15).  A noisy rotation (orthogonality
+    error up to 1e-3) stands there for its nearest rotation.  A block with scale or shear is
+    read by tf's formulas up to gimbal lock, as tf reads it.  Gimbal lock itself is declared
+    within 4 eps, as in tf.
 
     >>> R0 = euler_matrix(1, 2, 3, 'syxz')
     >>> al, be, ga = euler_from_matrix(R0, 'syxz')
@@ -108,8 +109,11 @@ def euler_from_matrix(matrix, axes='sxyz'):
     static = _STATIC_NAMES[name]
     values = _block_floats(matrix)
     angles = _matrix_to_euler_floats(values, static)
+    if angles is None and not _is_rotation(values):
+        # Scaled or sheared: tf's formulas on the entries up to gimbal lock, as tf reads them.
+        angles = _matrix_to_euler_floats(values, static, _EPS)
     if angles is None:  # near gimbal lock, or non-finite entries (the error)
-        angles = _quat_to_euler_floats(_rotation_quat(values), static)
+        angles = _quat_to_euler_floats(_rotation_quat(values), static, _EPS)
     return _ordered(name, angles)
 
 
@@ -118,8 +122,11 @@ def euler_from_quaternion(quaternion, axes='sxyz'):
     Return the Euler angles ``(ai, aj, ak)`` of a quaternion ``[x, y, z, w]``.
 
     The quaternion need not be unit (any non-zero norm; the zero quaternion gives the identity's
-    angles, as in tf).  The angles are those of :func:`euler_from_matrix`, computed from the
-    quaternion directly (no matrix in between, a few eps from the exact angles).
+    angles, as in tf).  The angles are those of :func:`euler_from_matrix` (the same ranges,
+    gimbal lock within 4 eps), computed from the quaternion directly by so3's method: a few
+    eps from the exact angles, and near gimbal lock angles that reproduce the rotation to a
+    few eps, where tf's detour through a rounded matrix loses up to half the digits (a rotation
+    error of 4e-5 rad 1e-12 rad from the lock).
 
     >>> angles = euler_from_quaternion([0.06146124, 0, 0, 0.99810947])
     >>> numpy.allclose(angles, [0.123, 0, 0])
@@ -130,7 +137,7 @@ def euler_from_quaternion(quaternion, axes='sxyz'):
     values = _quaternion_floats(quaternion)
     if values is None:
         return (0.0, 0.0, 0.0)
-    return _ordered(name, _quat_to_euler_floats(values, _STATIC_NAMES[name]))
+    return _ordered(name, _quat_to_euler_floats(values, _STATIC_NAMES[name], _EPS))
 
 
 def quaternion_from_euler(ai, aj, ak, axes='sxyz'):
@@ -194,6 +201,15 @@ def quaternion_matrix(quaternion):
     return _homogeneous(_clip_unit_floats(_float_entries(values)))
 
 
+def _is_rotation(values):
+    """Whether 9 floats are a rotation matrix to within 1e-3 (False for non-finite values)."""
+    block = numpy.array(values).reshape(3, 3)
+    if not numpy.isfinite(block).all():
+        return False
+    return bool(numpy.linalg.det(block) > 0.0
+                and so3.orthogonality_error(block) <= _ROTATION_TOLERANCE)
+
+
 def _rotation_quat(values):
     """
     Quaternion (4 floats, canonical) of the rotation part of a 3x3 block given as 9 floats.
@@ -205,8 +221,7 @@ def _rotation_quat(values):
     if fast is not None:
         return fast[0]
     block = _finite_block(values)
-    if not (numpy.linalg.det(block) > 0.0
-            and so3.orthogonality_error(block) <= _ROTATION_TOLERANCE):
+    if not _is_rotation(values):
         values = _split_affine(values)[0]
         fast = _matrix_to_quat_floats(values, math.inf)
         if fast is not None:
