@@ -110,10 +110,12 @@ def quaternion_slerp(quat0, quat1, fraction, spin=0, shortestpath=True):
     Both are normalized; `fraction` 0 and 1 return them, other values interpolate (or, outside
     [0, 1], extrapolate) on the great circle through them, turning `spin` extra half-turns.
     With `shortestpath`, ``-quat1`` is used where it is nearer ``quat0`` (the shorter rotation).
-    Nearly equal (or opposite) quaternions give ``quat0``, as in tf.
+    Equal quaternions (and, without `shortestpath`, opposite ones) give ``quat0``, as in tf.
 
     The angle between them is ``2 atan2(|q0 - q1|, |q0 + q1|)`` here, accurate for every
-    angle, where tf's ``acos(q0 . q1)`` loses half the digits of small angles.
+    angle: tf's ``acos(q0 . q1)`` loses half the digits of small angles, and tf returns
+    ``quat0`` unchanged for quaternions less than about 4e-8 rad apart, where this still
+    interpolates (to a few eps).
 
     >>> q0 = random_quaternion()
     >>> q1 = random_quaternion()
@@ -137,8 +139,8 @@ def quaternion_slerp(quat0, quat1, fraction, spin=0, shortestpath=True):
     x0, y0, z0, w0 = q0
     x1, y1, z1, w1 = q1
     d = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
-    if abs(abs(d) - 1.0) < _EPS:
-        return numpy.array(q0)
+    if not shortestpath and abs(d + 1.0) < _EPS:
+        return numpy.array(q0)  # opposite: no great circle is defined (tf: also quat0)
     if shortestpath and d < 0.0:
         x1, y1, z1, w1 = -x1, -y1, -z1, -w1
     dx, dy, dz, dw = x0 - x1, y0 - y1, z0 - z1, w0 - w1
