@@ -21,6 +21,7 @@ Usage (from the repository root, workspace built and sourced; ``make bench`` doe
     python bench/run_all.py --quick    # smoke run: fewer repeats, N up to 1e5
     python bench/run_all.py --parts library,poses   # a subset: library, poses, ros, sets
     python bench/run_all.py --parts sets   # only part 5: replaces its section in RESULTS.md
+    python bench/run_all.py --parts transformations   # only part 6, likewise
 
 Every ROS process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and this run's
 ROS_DOMAIN_ID (required in the environment).
@@ -38,9 +39,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import common  # noqa: E402 - after the path set-up
 from common import fmt_time, percentile, ratio  # noqa: E402
 
-PARTS = ('poses', 'library', 'ros', 'sets')
+PARTS = ('poses', 'library', 'ros', 'sets', 'transformations')
 # Part 5 sits between these markers, so that it can be re-run alone.
 SETS_BEGIN, SETS_END = '<!-- part 5: begin -->', '<!-- part 5: end -->'
+TRANSFORMATIONS_BEGIN, TRANSFORMATIONS_END = '<!-- part 6: begin -->', '<!-- part 6: end -->'
 
 
 def _log(text):
@@ -346,7 +348,7 @@ def main():
     _log(f"quat_tools benchmarks on {info['cpu']} ({info['cores']} cores), "
          f"ROS_DOMAIN_ID={info['domain']}{' (quick)' if args.quick else ''}")
     sections, misses = [], []
-    poses = library = ros = sets = None
+    poses = library = ros = sets = transformations = None
     if 'poses' in parts:
         _log('part 3a: PoseArray construction (in process)')
         import bench_poses
@@ -368,6 +370,10 @@ def main():
         sets = bench_sets.run(args.quick, _log)
         bench_sets.plot(sets, args.sets_plot)
         _log(f'  wrote {args.sets_plot}')
+    if 'transformations' in parts:
+        _log('part 6: transformations vs tf_transformations 1.1.1')
+        import bench_transformations
+        transformations = bench_transformations.run(args.quick, _log)
 
     if library:
         lines, lib_misses = library_section(library, args.quick)
@@ -393,10 +399,21 @@ def main():
         lines, sets_misses = bench_sets.section(sets)
         sections.append([SETS_BEGIN] + lines + [SETS_END])
         misses += [f'part 5: {m}' for m in sets_misses]
+    if transformations:
+        import bench_transformations
+        lines, transformations_misses = bench_transformations.section(transformations)
+        sections.append([TRANSFORMATIONS_BEGIN] + lines + [TRANSFORMATIONS_END])
+        misses += [f'part 6: {m}' for m in transformations_misses]
     elapsed = time.monotonic() - started
     if parts == ['sets'] and Path(args.output).exists():
-        _splice_sets(Path(args.output), sections[0], sets_misses, info, elapsed)
+        _splice(Path(args.output), sections[0], sets_misses, info, elapsed,
+                (SETS_BEGIN, SETS_END, 'part 5'))
         _log(f'replaced part 5 in {args.output} ({elapsed:.0f} s)')
+        return
+    if parts == ['transformations'] and Path(args.output).exists():
+        _splice(Path(args.output), sections[0], transformations_misses, info, elapsed,
+                (TRANSFORMATIONS_BEGIN, TRANSFORMATIONS_END, 'part 6'))
+        _log(f'replaced part 6 in {args.output} ({elapsed:.0f} s)')
         return
 
     head = ['# quat_tools benchmark results', '',
@@ -437,24 +454,25 @@ def main():
     _log(f'wrote {args.output} ({elapsed:.0f} s)')
 
 
-def _splice_sets(path, lines, misses, info, elapsed):
-    """Replace (or add) part 5 and its misses in an existing RESULTS.md."""
+def _splice(path, lines, misses, info, elapsed, part):
+    """Replace (or add) one part (between its markers) and its misses in an existing RESULTS.md."""
+    begin, end, label = part
     text = path.read_text()
     block = '\n'.join(lines)
     heading = lines[1]
-    stamp = (f"{heading}\n\n_Part 5 re-run alone on {info['date']} in {elapsed / 60:.1f} min "
-             f"(load average at start {info['load']})._")
+    stamp = (f"{heading}\n\n_{label.capitalize()} re-run alone on {info['date']} in "
+             f"{elapsed / 60:.1f} min (load average at start {info['load']})._")
     block = block.replace(heading, stamp, 1)
-    if SETS_BEGIN in text:
-        head, rest = text.split(SETS_BEGIN, 1)
-        text = head + block + '\n' + rest.split(SETS_END, 1)[1].lstrip('\n')
-        text = text.replace(SETS_END + '\n## ', SETS_END + '\n\n## ')
+    if begin in text:
+        head, rest = text.split(begin, 1)
+        text = head + block + '\n' + rest.split(end, 1)[1].lstrip('\n')
+        text = text.replace(end + '\n## ', end + '\n\n## ')
     else:
         head, tail = text.split('## Misses and causes', 1)
         text = head + block + '\n\n## Misses and causes' + tail
     head, tail = text.split('## Misses and causes', 1)
-    kept = [line for line in tail.splitlines() if not line.startswith('- part 5: ')]
-    new = [f'- part 5: {m}' for m in misses]
+    kept = [line for line in tail.splitlines() if not line.startswith(f'- {label}: ')]
+    new = [f'- {label}: {m}' for m in misses]
     at = next((i for i, line in enumerate(kept) if line.startswith('Causes')), len(kept)) - 1
     kept[at:at] = new
     path.write_text(head + '## Misses and causes' + '\n'.join(kept) + '\n')

@@ -114,10 +114,12 @@ def _block_floats(matrix, name='matrix'):
     """
     if type(matrix) is not numpy.ndarray:
         matrix = numpy.asarray(matrix, dtype=numpy.float64)
-    if matrix.shape not in ((4, 4), (3, 3)):
+    if matrix.ndim != 2 or matrix.shape[0] != matrix.shape[1] or len(matrix) not in (3, 4):
         raise ValueError(f'Expected `{name}` to have shape (4, 4) or (3, 3), got {matrix.shape}.')
-    rows = matrix[:3, :3].tolist()
-    return rows[0] + rows[1] + rows[2]
+    rows = matrix.tolist()
+    if len(rows) == 3:
+        return rows[0] + rows[1] + rows[2]
+    return rows[0][:3] + rows[1][:3] + rows[2][:3]
 
 
 def _finite_block(values, name='matrix'):

@@ -31,7 +31,7 @@ import math
 
 import numpy
 
-from ..so3._common import _float_split_norm
+from ..so3._common import _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _float_split_norm
 from ..so3.quaternions import _hamilton
 from ._common import _EPS, _quaternion_floats
 
@@ -160,7 +160,12 @@ def _unit_floats(quaternion, name):
     values = _quaternion_floats(quaternion[:4], name)
     if values is None:
         raise ValueError(f'Expected `{name}` to have non-zero norm, got a zero quaternion.')
-    return _float_split_norm(values)[0]
+    x, y, z, w = values
+    norm2 = x * x + y * y + z * z + w * w
+    if _SAFE_NORM2_MIN <= norm2 <= _SAFE_NORM2_MAX:
+        scale = 1.0 / math.sqrt(norm2)
+        return [x * scale, y * scale, z * scale, w * scale]
+    return _float_split_norm(values)[0]  # extreme magnitudes: scaled by a power of 2 first
 
 
 def random_quaternion(rand=None):
