@@ -141,7 +141,7 @@ def cases():
 
 
 def _flat(value):
-    """The numbers of a result (tuples of arrays and None included), as one float array."""
+    """Return the numbers of a result (tuples of arrays and None included) as one array."""
     if value is None:
         return numpy.zeros(0)
     if isinstance(value, tuple) and any(isinstance(v, (numpy.ndarray, tuple)) or v is None

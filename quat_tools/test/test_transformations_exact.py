@@ -41,7 +41,7 @@ QUATS = [list(q) for q in RNG.normal(size=(30, 4))] + [
 
 
 def exact_product(angles, axes):
-    """The exact product of the three half-angle turns (tf's sign, not canonical)."""
+    """Return the exact product of the three half-angle turns (tf's sign, not canonical)."""
     letters = ['xyz'.index(ch) for ch in axes[1:]]
     turns = [exact._axis_rotation(n, exact._m(t)) for n, t in zip(letters, angles)]
     if axes[0] == 's':

@@ -352,7 +352,8 @@ def test_inverse_matrix_m_m_inverse_is_identity():
 def test_rotation_matrices_are_orthogonal():
     for q, angles in zip(QUATS, ANGLES):
         for matrix in (tft.quaternion_matrix(q), tft.euler_matrix(*angles),
-                       tft.rotation_matrix(angles[0], q[:3], angles), tft.random_rotation_matrix()):
+                       tft.rotation_matrix(angles[0], q[:3], angles),
+                       tft.random_rotation_matrix()):
             numpy.testing.assert_allclose(matrix[:3, :3] @ matrix[:3, :3].T, numpy.identity(3),
                                           atol=1e-15)
             assert abs(numpy.linalg.det(matrix) - 1.0) < 1e-15

@@ -254,7 +254,8 @@ def _matrix_to_euler_floats(m, axes, ratio=None):
         across = hypot(first, second)
         if not across > ratio * abs(m[4 * a]):
             return None
-        angles = (atan2(first, second), atan2(across, m[4 * a]), atan2(m[3 * b + a], -m[3 * n + a]))
+        angles = (atan2(first, second), atan2(across, m[4 * a]),
+                  atan2(m[3 * b + a], -m[3 * n + a]))
     else:
         across = hypot(m[4 * a], m[3 * b + a])
         if not across > ratio * abs(m[3 * c + a]):

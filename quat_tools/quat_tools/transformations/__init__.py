@@ -48,15 +48,16 @@ clip, shear), :mod:`.decomposition`, :mod:`.arcball`.
 import math
 import numpy
 
-from ._common import (
-    _AXES2TUPLE, _EPS, _NEXT_AXIS, _TUPLE2AXES, ROTATION_IDENTITY, SHEAR_IDENTITY,
-    TRANSLATION_IDENTITY, ZOOM_IDENTITY, AxesError)
+from ._common import ROTATION_IDENTITY, SHEAR_IDENTITY, TRANSLATION_IDENTITY, ZOOM_IDENTITY
+# tf's underscore names, imported by name (``import *`` leaves them out, as in tf):
+from ._common import _AXES2TUPLE, _EPS, _NEXT_AXIS, _TUPLE2AXES, AxesError  # noqa: F401
 from .homogeneous import (
     concatenate_matrices, identity_matrix, inverse_matrix, is_same_transform, random_vector,
     translation_from_matrix, translation_matrix, unit_vector, vector_norm)
+from .quaternions import _reorder_input_quaternion, _reorder_output_quaternion  # noqa: F401
 from .quaternions import (
-    _reorder_input_quaternion, _reorder_output_quaternion, quaternion_conjugate,
-    quaternion_inverse, quaternion_multiply, quaternion_slerp, random_quaternion)
+    quaternion_conjugate, quaternion_inverse, quaternion_multiply, quaternion_slerp,
+    random_quaternion)
 from .rotations import (
     euler_from_matrix, euler_from_quaternion, euler_matrix, quaternion_about_axis,
     quaternion_from_euler, quaternion_from_matrix, quaternion_matrix, random_rotation_matrix,
@@ -84,6 +85,3 @@ __all__ = [
     'arcball_nearest_axis', 'vector_norm', 'unit_vector', 'random_vector', 'inverse_matrix',
     'concatenate_matrices', 'is_same_transform',
 ]
-# Not in __all__, as in tf (``import *`` leaves them out), but importable by name:
-# _AXES2TUPLE, _TUPLE2AXES, _NEXT_AXIS, _EPS, _reorder_input_quaternion,
-# _reorder_output_quaternion; and AxesError, the error of an unknown axes argument.

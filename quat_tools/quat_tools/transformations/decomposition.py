@@ -36,6 +36,7 @@ from ..so3._common import _check_finite
 from ._common import _split_affine, _vector3
 from .rotations import euler_from_matrix, euler_matrix
 
+
 def decompose_matrix(matrix):
     """
     Return ``(scale, shear, angles, translate, perspective)`` of a non-singular 4x4 matrix.

@@ -43,7 +43,7 @@ def _eigenvectors_for(matrix, value):
 
 
 def _fixed_point(matrix, what):
-    """A point ``[x, y, z]`` that the 4x4 `matrix` leaves in place (eigenvalue 1, w != 0)."""
+    """Return a point ``[x, y, z]`` the 4x4 `matrix` leaves in place (eigenvalue 1, w != 0)."""
     vectors = _eigenvectors_for(matrix, 1.0)
     usable = numpy.abs(vectors[3]) > _EPS if vectors.size else numpy.zeros(0, dtype=bool)
     if not usable.any():

@@ -49,7 +49,7 @@ def _reorder_output_quaternion(quaternion):
 
 
 def _components(quaternion):
-    """The four components of a quaternion, as floats for a single one (fast arithmetic)."""
+    """Return the four components of a quaternion (floats for an array: fast arithmetic)."""
     return quaternion.tolist() if type(quaternion) is numpy.ndarray else quaternion
 
 
@@ -156,7 +156,7 @@ def quaternion_slerp(quat0, quat1, fraction, spin=0, shortestpath=True):
 
 
 def _unit_floats(quaternion, name):
-    """The unit quaternion of the first four components of `quaternion`, as 4 floats."""
+    """Return the unit quaternion of the first four components of `quaternion` (4 floats)."""
     values = _quaternion_floats(quaternion[:4], name)
     if values is None:
         raise ValueError(f'Expected `{name}` to have non-zero norm, got a zero quaternion.')

@@ -52,7 +52,7 @@ _ROTATION_TOLERANCE = 1e-3
 
 
 def _ordered(name, angles):
-    """The first three of so3's (t1, t2, t3, lock) for the static name, in the order of `name`."""
+    """Return the angles of so3's (t1, t2, t3, lock) for the static name in the order of `name`."""
     return (angles[2], angles[1], angles[0]) if name[0] == 'r' else tuple(angles[:3])
 
 
