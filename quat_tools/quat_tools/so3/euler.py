@@ -223,9 +223,12 @@ def _quat_to_euler_floats(q, axes, lock_eps=_GIMBAL_LOCK_EPS):
     return _euler_from_components(_FLOAT_OPS, q[3], q[i], q[j], q[m], *setup[4:], lock_eps)
 
 
-def _matrix_to_euler_floats(m, axes, ratio=None):
+def _matrix_to_euler_floats(m, axes, ratio=None, stride=3):
     """
-    Euler angles ``(t1, t2, t3)`` of a matrix given as 9 floats (row major), or None.
+    Euler angles ``(t1, t2, t3)`` of a matrix given as floats (row major), or None.
+
+    Entry ``(r, c)`` is ``m[stride * r + c]``: 9 floats of a 3x3 block, or with `stride` 4
+    the 16 of a 4x4 matrix.
 
     For a static (extrinsic) 4-letter name ``'sabc'`` (``R = R_c(t3) R_b(t2) R_a(t1)``), by
     atan2 of the entries (transforms3d's formulas, exact to an ulp or two for the float
@@ -245,26 +248,27 @@ def _matrix_to_euler_floats(m, axes, ratio=None):
     None, and the caller takes :func:`_quat_to_euler_floats` of the matrix's (nearest
     rotation's) quaternion, which reproduces the rotation to a few eps.
     """
-    a, b, c = _STATIC_AXES[axes]
+    a, b, c, odd = _STATIC_AXES[axes]
+    s, d = stride, stride + 1  # row step, diagonal step
     atan2, hypot = math.atan2, math.hypot
     ratio = _ATAN2_RATIO if ratio is None else ratio
     if a == c:
         n = 3 - a - b
-        first, second = m[3 * a + b], m[3 * a + n]
+        first, second = m[s * a + b], m[s * a + n]
         across = hypot(first, second)
-        if not across > ratio * abs(m[4 * a]):
+        if not across > ratio * abs(m[d * a]):
             return None
-        angles = (atan2(first, second), atan2(across, m[4 * a]),
-                  atan2(m[3 * b + a], -m[3 * n + a]))
+        angles = (atan2(first, second), atan2(across, m[d * a]),
+                  atan2(m[s * b + a], -m[s * n + a]))
     else:
-        across = hypot(m[4 * a], m[3 * b + a])
-        if not across > ratio * abs(m[3 * c + a]):
+        across = hypot(m[d * a], m[s * b + a])
+        if not across > ratio * abs(m[s * c + a]):
             return None
-        angles = (atan2(m[3 * c + b], m[4 * c]), atan2(-m[3 * c + a], across),
-                  atan2(m[3 * b + a], m[4 * a]))
+        angles = (atan2(m[s * c + b], m[d * c]), atan2(-m[s * c + a], across),
+                  atan2(m[s * b + a], m[d * a]))
     if not math.isfinite(angles[0] + angles[1] + angles[2]):
         return None
-    if (a, b, 3 - a - b) not in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+    if odd:
         return -angles[0], -angles[1], -angles[2]
     return angles
 
@@ -274,9 +278,11 @@ def _matrix_to_euler_floats(m, axes, ratio=None):
 _ATAN2_RATIO = 0.125
 
 
-# The axes (a, b, c) of each static 4-letter name, in the order the rotations apply.
-_STATIC_AXES = {axes: tuple('xyz'.index(letter) for letter in axes[1:])
-                for axes in _TF_AXES if axes[0] == 's'}
+# The axes (a, b, c) of each static 4-letter name, in the order the rotations apply, and
+# whether (a, b, the third axis) is an odd permutation.
+_STATIC_AXES = {axes: (a, b, c, _permutation_sign(a, b, 3 - a - b) < 0.0)
+                for axes, (a, b, c) in ((axes, tuple('xyz'.index(ch) for ch in axes[1:]))
+                                        for axes in _TF_AXES if axes[0] == 's')}
 
 
 def _wrap_angle(ops, angle):

@@ -47,13 +47,17 @@ from .quaternions import random_quaternion
 # reversed (so at gimbal lock the first angle of an 'r' name is the one set to 0).
 _STATIC_NAMES = {name: name if name[0] == 's' else 's' + name[:0:-1] for name in _AXES2TUPLE}
 
+_FLOAT64 = numpy.dtype(numpy.float64)
+
 # Largest orthogonality error of a 3x3 block still read as a (noisy) rotation.
 _ROTATION_TOLERANCE = 1e-3
 
 
 def _ordered(name, angles):
     """Return the angles of so3's (t1, t2, t3, lock) for the static name in the order of `name`."""
-    return (angles[2], angles[1], angles[0]) if name[0] == 'r' else tuple(angles[:3])
+    if name[0] == 'r':
+        return angles[2], angles[1], angles[0]
+    return angles if len(angles) == 3 else tuple(angles[:3])
 
 
 def euler_matrix(ai, aj, ak, axes='sxyz'):
@@ -107,6 +111,10 @@ def euler_from_matrix(matrix, axes='sxyz'):
     """
     name = _axes_name(axes)
     static = _STATIC_NAMES[name]
+    if type(matrix) is numpy.ndarray and matrix.shape == (4, 4) and matrix.dtype is _FLOAT64:
+        angles = _matrix_to_euler_floats(matrix.ravel().tolist(), static, stride=4)
+        if angles is not None:
+            return _ordered(name, angles)
     values = _block_floats(matrix)
     angles = _matrix_to_euler_floats(values, static)
     if angles is None and not _is_rotation(values):
