@@ -36,7 +36,10 @@ Conventions (those of tf_transformations)
 Differences, all in corner cases where tf failed or was inaccurate, are listed in the
 docstrings (and in the README's migration section): e.g. ``rotation_from_matrix`` returns the
 angle in ``[0, pi]``, ``decompose_matrix`` / ``compose_matrix`` also handle a perspective row,
-zero quaternions and bad axes raise ValueError where tf divided by zero.  The module ``math``
+Euler angles near gimbal lock reproduce the rotation, and non-finite input, a zero quaternion
+to ``quaternion_inverse`` or an unknown axes argument raise ValueError naming the argument
+(``AxesError``, also a KeyError as tf raised) where tf returned NaN or divided by zero; the
+zero quaternion still gives the identity in ``quaternion_matrix``.  The module ``math``
 and ``numpy`` names of tf's namespace are kept (``from ... import *`` brings them); the name
 ``transforms3d`` is not.
 
