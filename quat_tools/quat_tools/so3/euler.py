@@ -20,6 +20,9 @@ the order the rotations are applied, angles in the order of the letters), or ``'
 (extrinsic) / ``'XYZ'`` (intrinsic) as in scipy; the middle angle at a singular value is gimbal
 lock (third angle 0).
 
+The single-rotation float kernels ``_euler_to_quat_floats``, ``_quat_to_euler_floats`` and
+``_matrix_to_euler_floats`` are also what :mod:`quat_tools.transformations` calls per rotation.
+
 Imports: :mod:`._common`, :mod:`._angles`.
 """
 
@@ -176,12 +179,11 @@ def euler_to_quat(angles, axes='sxyz'):
        (axis-angle to quaternion and composition by quaternion product).
 
     """
-    i, j, k, m, eps, proper, extrinsic, _ = _intrinsic_setup(axes)
-    order = (2, 1, 0) if extrinsic else (0, 1, 2)
     single = _single_floats(angles, 3, allow_zero=True)
     if single is not None:
-        q = _euler_quat_components(_FLOAT_OPS, *(single[n] for n in order), i, j, m, eps, proper)
-        return np.array(_canonical_floats(q))
+        return np.array(_canonical_floats(_euler_to_quat_floats(*single, axes)))
+    i, j, k, m, eps, proper, extrinsic, _ = _intrinsic_setup(axes)
+    order = (2, 1, 0) if extrinsic else (0, 1, 2)
     a = _as_array(angles, 'angles', (3,))
     _check_finite(a, 'angles')
 
@@ -192,6 +194,95 @@ def euler_to_quat(angles, axes='sxyz'):
         return _canonicalize_unit(_stack_last(q, (len(block),)))
 
     return _blockwise(kernel, a, (4,))
+
+
+def _euler_to_quat_floats(t1, t2, t3, axes):
+    """
+    Quaternion [x, y, z, w] of three float angles: the product of the half-angle turns.
+
+    Not canonical: ``w`` is that of ``e_a(t1) e_b(t2) e_c(t3)`` (intrinsic order) with every
+    ``e(t) = cos(t/2) + sin(t/2) n``, the sign transforms3d and tf return.
+    """
+    i, j, k, m, eps, proper, extrinsic, _ = _intrinsic_setup(axes)
+    if extrinsic:
+        t1, t3 = t3, t1
+    return _euler_quat_components(_FLOAT_OPS, t1, t2, t3, i, j, m, eps, proper)
+
+
+def _quat_to_euler_floats(q, axes, lock_eps=_GIMBAL_LOCK_EPS):
+    """
+    Euler angles and gimbal lock flag ``(t1, t2, t3, lock)`` of 4 finite floats, not all 0.
+
+    Gimbal lock is declared for a middle angle within `lock_eps` of a singular value.
+    """
+    setup = _intrinsic_setup(axes)
+    i, j, m = setup[0], setup[1], setup[3]
+    # Only ratios of the components matter: no normalization, whose rounding the
+    # cancellations near gimbal lock would amplify.
+    q = _float_moderate(q)
+    return _euler_from_components(_FLOAT_OPS, q[3], q[i], q[j], q[m], *setup[4:], lock_eps)
+
+
+def _matrix_to_euler_floats(m, axes, ratio=None, stride=3):
+    """
+    Euler angles ``(t1, t2, t3)`` of a matrix given as floats (row major), or None.
+
+    Entry ``(r, c)`` is ``m[stride * r + c]``: 9 floats of a 3x3 block, or with `stride` 4
+    the 16 of a 4x4 matrix.
+
+    For a static (extrinsic) 4-letter name ``'sabc'`` (``R = R_c(t3) R_b(t2) R_a(t1)``), by
+    atan2 of the entries (transforms3d's formulas, exact to an ulp or two for the float
+    entries as given and invariant under a positive scale factor), with ``e = +-1`` the sign
+    of the axes' permutation and ``m`` the third axis of a proper sequence ``'saba'``::
+
+        Tait-Bryan:  t1 = atan2(R_cb, R_cc), t2 = atan2(-R_ca, hypot(R_aa, R_ba)),
+                     t3 = atan2(R_ba, R_aa)
+        proper:      t1 = atan2(R_ab, R_am), t2 = atan2(hypot(R_ab, R_am), R_aa),
+                     t3 = atan2(R_ba, -R_ma)
+
+    all three negated for ``e < 0``.  Only 5 entries are read, so the rounding of a matrix
+    that is not exactly orthogonal moves the first and third angles by up to that error
+    divided by the hypot: near gimbal lock (the hypot below :data:`_ATAN2_RATIO` times the
+    other entry, within about 7 degrees of the lock; `ratio` sets another fraction) and for
+    non-finite entries this returns
+    None, and the caller takes :func:`_quat_to_euler_floats` of the matrix's (nearest
+    rotation's) quaternion, which reproduces the rotation to a few eps.
+    """
+    a, b, c, odd = _STATIC_AXES[axes]
+    s, d = stride, stride + 1  # row step, diagonal step
+    atan2, hypot = math.atan2, math.hypot
+    ratio = _ATAN2_RATIO if ratio is None else ratio
+    if a == c:
+        n = 3 - a - b
+        first, second = m[s * a + b], m[s * a + n]
+        across = hypot(first, second)
+        if not across > ratio * abs(m[d * a]):
+            return None
+        angles = (atan2(first, second), atan2(across, m[d * a]),
+                  atan2(m[s * b + a], -m[s * n + a]))
+    else:
+        across = hypot(m[d * a], m[s * b + a])
+        if not across > ratio * abs(m[s * c + a]):
+            return None
+        angles = (atan2(m[s * c + b], m[d * c]), atan2(-m[s * c + a], across),
+                  atan2(m[s * b + a], m[d * a]))
+    if not math.isfinite(angles[0] + angles[1] + angles[2]):
+        return None
+    if odd:
+        return -angles[0], -angles[1], -angles[2]
+    return angles
+
+
+# _matrix_to_euler_floats reads the angles from the entries while the hypot is above this
+# fraction of the other entry (|tan| < 8 from the lock, about 7 degrees).
+_ATAN2_RATIO = 0.125
+
+
+# The axes (a, b, c) of each static 4-letter name, in the order the rotations apply, and
+# whether (a, b, the third axis) is an odd permutation.
+_STATIC_AXES = {axes: (a, b, c, _permutation_sign(a, b, 3 - a - b) < 0.0)
+                for axes, (a, b, c) in ((axes, tuple('xyz'.index(ch) for ch in axes[1:]))
+                                        for axes in _TF_AXES if axes[0] == 's')}
 
 
 def _wrap_angle(ops, angle):
@@ -258,11 +349,7 @@ def quat_to_euler(q, axes='sxyz', return_gimbal_lock=False):
     setup = (eps, proper, extrinsic, negative_middle)
     single = _single_floats(q, 4)
     if single is not None:
-        # Only ratios of the components matter: no normalization, whose rounding the
-        # cancellations near gimbal lock would amplify.
-        unit = _float_moderate(single)
-        first, middle, third, lock = _euler_from_components(
-            _FLOAT_OPS, unit[3], unit[i], unit[j], unit[m], *setup)
+        first, middle, third, lock = _quat_to_euler_floats(single, axes)
         angles = np.array([first, middle, third])
         return (angles, np.bool_(lock)) if return_gimbal_lock else angles
     q = _moderate_quat(q, 'q')
@@ -273,13 +360,14 @@ def quat_to_euler(q, axes='sxyz', return_gimbal_lock=False):
     return (angles, result[..., 3] > 0.0) if return_gimbal_lock else angles
 
 
-def _euler_from_components(ops, w, q_i, q_j, q_m, eps, proper, extrinsic, negative_middle):
+def _euler_from_components(ops, w, q_i, q_j, q_m, eps, proper, extrinsic, negative_middle,
+                           lock_eps=_GIMBAL_LOCK_EPS):
     """
     Euler angles (in the order of the axes) and gimbal lock flag.
 
     Of unit quaternions given by the components ``w, q_i, q_j, q_m``, with
     the intrinsic axes and signs of :func:`_intrinsic_setup` (method of
-    :func:`quat_to_euler`).
+    :func:`quat_to_euler`); gimbal lock within `lock_eps` of a singular middle angle.
     """
     a, b, c, d = w, q_i, q_j, eps * q_m
     if not proper:
@@ -290,8 +378,8 @@ def _euler_from_components(ops, w, q_i, q_j, q_m, eps, proper, extrinsic, negati
     sign3 = 1.0 if proper else -eps
     first = alpha + beta
     third = sign3 * (alpha - beta)
-    lock_zero = middle <= _GIMBAL_LOCK_EPS
-    lock_pi = middle >= math.pi - _GIMBAL_LOCK_EPS
+    lock_zero = middle <= lock_eps
+    lock_pi = middle >= math.pi - lock_eps
     lock = lock_zero | lock_pi
     if ops.any(lock):
         # Only alpha (middle ~ 0) or beta (middle ~ pi) is defined: set the
