@@ -27,7 +27,7 @@ import numpy as np
 
 from ._common import (
     _BLOCK_ROWS, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _as_angle_array, _as_array, _broadcast_lead,
-    _check_finite, _shape_mismatch, _single_floats, _unit_quat)
+    _canonicalize_unit, _check_finite, _shape_mismatch, _single_floats, _unit_quat)
 from ._angles import _array_half_cos_sin, _float_half_cos_sin
 from .quaternions import conjugate, multiply
 from .axangles import quat_to_axis_angle
@@ -150,7 +150,11 @@ def average(qs, weights=None):
 
     The average maximizes ``sum w_i (q . q_i)^2``: it is the eigenvector of
     the largest eigenvalue of ``M = sum w_i q_i q_i^T`` (unit ``q_i``), so the
-    signs of the inputs do not matter.
+    signs of the inputs do not matter.  The eigenvector of ``eigh`` is refined
+    by one first-order perturbation step whose residual ``M v - (v . M v) v``
+    is computed in extended precision (``np.longdouble``); up to 64
+    quaternions, ``M`` itself is accumulated in extended precision too (where
+    ``np.longdouble`` is plain double, as on Windows, the step runs in double).
 
     Parameters
     ----------
@@ -191,23 +195,35 @@ def average(qs, weights=None):
     if len(q) == 1:
         # M = q q^T / |q|^2: its top eigenvector is the (canonical) unit quaternion itself.
         return _unit_quat(q, 'qs')[0]
-    m = _outer_sum(q, w) if q.ndim == 2 else None
+    # A few quaternions: M in extended precision (cheap); many: double precision (BLAS).
+    dtype = np.longdouble if len(q) <= _EXTENDED_ROWS else np.float64
+    m = _outer_sum(q, w, dtype) if q.ndim == 2 else None
     if m is None:
         # Rare: extreme magnitudes, zeros or non-finite values (validated here); or (n, ..., 4).
-        unit = _unit_quat(q, 'qs', canonical=False)
-        m = np.einsum('n,n...i,n...j->...ij', np.ones(len(q)) if w is None else w, unit, unit)
-    _, vectors = np.linalg.eigh(m)
-    return _unit_quat(vectors[..., :, -1], 'average')
+        unit = _unit_quat(q, 'qs', canonical=False).astype(dtype)
+        m = np.einsum('n,n...i,n...j->...ij', np.ones(len(q), dtype) if w is None
+                      else w.astype(dtype), unit, unit)
+    values, vectors = np.linalg.eigh(m.astype(np.float64))
+    return _canonicalize_unit(_refined_top_vector(m, values, vectors))
 
 
-def _outer_sum(q, w):
+# Up to this many quaternions, average() accumulates M in extended precision.
+_EXTENDED_ROWS = 64
+
+# A refinement coefficient above this means a near-repeated largest eigenvalue, where the
+# first-order step is not valid (and the maximizer is ill-determined): that one is skipped.
+_REFINE_MAX = 2.0 ** -26
+
+
+def _outer_sum(q, w, dtype=np.float64):
     """
     Return ``M = sum w_i q_i q_i^T / |q_i|^2`` of quaternions (n, 4), weights (n,) or None.
 
     Returns None if some squared norm leaves the safe range.  Runs in cache-sized blocks of
-    rows; each block adds one (4, n) x (n, 4) matrix product (BLAS).
+    rows; each block adds one (4, n) x (n, 4) matrix product (BLAS for float64), computed in
+    `dtype`.
     """
-    m = np.zeros((4, 4))
+    m = np.zeros((4, 4), dtype)
     ones = np.ones(4)
     for start in range(0, len(q), _BLOCK_ROWS):
         rows = slice(start, start + _BLOCK_ROWS)
@@ -216,5 +232,35 @@ def _outer_sum(q, w):
             norm2 = np.square(block) @ ones
         if not (norm2.min() >= _SAFE_NORM2_MIN and norm2.max() <= _SAFE_NORM2_MAX):  # also NaN
             return None
+        if dtype is not np.float64:
+            block = block.astype(dtype)
+            norm2 = np.square(block) @ ones.astype(dtype)
         m += (block.T * (1.0 / norm2 if w is None else w[rows] / norm2)) @ block
     return m
+
+
+def _refined_top_vector(m, values, vectors):
+    """
+    Return the top eigenvector of symmetric `m` (..., 4, 4), refined, in extended precision.
+
+    `values` and `vectors` are ``eigh`` of `m` rounded to double.  One first-order
+    perturbation step: with ``v`` the top vector, ``r = m v - (v . m v) v`` the residual
+    and ``(lambda_k, v_k)`` the other eigenpairs, ``v + sum_k v_k (v_k . r) /
+    (lambda_top - lambda_k)``.  ``r`` cancels to a few rounding errors of ``m v``, so it
+    is computed in ``np.longdouble``; the step then removes ``eigh``'s error and that of
+    rounding `m` to double.  The result is normalized in extended precision and then
+    rounded (unit within an eps).
+    """
+    basis = vectors.astype(np.longdouble)
+    top = basis[..., :, 3:]
+    image = m.astype(np.longdouble) @ top
+    along = np.swapaxes(basis, -1, -2)
+    projected = along @ image  # (v_k . m v)
+    overlap = along @ top  # (v_k . v): rounding errors of eigh's orthogonality
+    residual = projected[..., :3, 0] - projected[..., 3:, 0] * overlap[..., :3, 0]
+    with np.errstate(divide='ignore', invalid='ignore'):
+        coefficient = residual / (values[..., 3:] - values[..., :3])
+    coefficient = np.where(np.abs(coefficient) <= _REFINE_MAX, coefficient, 0.0)
+    refined = top[..., 0] + (basis[..., :, :3] @ coefficient[..., None])[..., 0]
+    refined /= np.sqrt(np.square(refined).sum(axis=-1, keepdims=True))
+    return refined.astype(np.float64)
