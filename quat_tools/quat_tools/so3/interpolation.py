@@ -152,9 +152,10 @@ def average(qs, weights=None):
     the largest eigenvalue of ``M = sum w_i q_i q_i^T`` (unit ``q_i``), so the
     signs of the inputs do not matter.  The eigenvector of ``eigh`` is refined
     by one first-order perturbation step whose residual ``M v - (v . M v) v``
-    is computed in extended precision (``np.longdouble``); up to 64
-    quaternions, ``M`` itself is accumulated in extended precision too (where
-    ``np.longdouble`` is plain double, as on Windows, the step runs in double).
+    is computed in extended precision (``np.longdouble``).  ``M`` is accumulated
+    in extended precision up to 64 quaternions, beyond from products in double
+    (for shape (n, 4), summed pairwise).  Where ``np.longdouble`` is plain
+    double (as on Windows), these steps run in double.
 
     Parameters
     ----------
@@ -195,19 +196,18 @@ def average(qs, weights=None):
     if len(q) == 1:
         # M = q q^T / |q|^2: its top eigenvector is the (canonical) unit quaternion itself.
         return _unit_quat(q, 'qs')[0]
-    # A few quaternions: M in extended precision (cheap); many: double precision (BLAS).
-    dtype = np.longdouble if len(q) <= _EXTENDED_ROWS else np.float64
-    m = _outer_sum(q, w, dtype) if q.ndim == 2 else None
+    m = _outer_sum(q, w) if q.ndim == 2 else None
     if m is None:
         # Rare: extreme magnitudes, zeros or non-finite values (validated here); or (n, ..., 4).
-        unit = _unit_quat(q, 'qs', canonical=False).astype(dtype)
-        m = np.einsum('n,n...i,n...j->...ij', np.ones(len(q), dtype) if w is None
-                      else w.astype(dtype), unit, unit)
+        unit = _unit_quat(q, 'qs', canonical=False)
+        if len(q) <= _EXTENDED_ROWS:
+            unit = unit.astype(np.longdouble)
+        m = np.einsum('n,n...i,n...j->...ij', np.ones(len(q)) if w is None else w, unit, unit)
     values, vectors = np.linalg.eigh(m.astype(np.float64))
     return _canonicalize_unit(_refined_top_vector(m, values, vectors))
 
 
-# Up to this many quaternions, average() accumulates M in extended precision.
+# Up to this many quaternions, average() computes every product of M in extended precision.
 _EXTENDED_ROWS = 64
 
 # A refinement coefficient above this means a near-repeated largest eigenvalue, where the
@@ -215,52 +215,73 @@ _EXTENDED_ROWS = 64
 _REFINE_MAX = 2.0 ** -26
 
 
-def _outer_sum(q, w, dtype=np.float64):
+def _outer_sum(q, w):
     """
     Return ``M = sum w_i q_i q_i^T / |q_i|^2`` of quaternions (n, 4), weights (n,) or None.
 
-    Returns None if some squared norm leaves the safe range.  Runs in cache-sized blocks of
-    rows; each block adds one (4, n) x (n, 4) matrix product (BLAS for float64), computed in
-    `dtype`.
+    ``M`` is returned in ``np.longdouble``, or None if some squared norm leaves the safe
+    range.  Up to :data:`_EXTENDED_ROWS` quaternions everything is computed in extended
+    precision.  Beyond, in cache-sized blocks of rows: the products in double, each entry's
+    sum over a block pairwise (numpy's sum along a contiguous axis: error ~ log(rows) eps,
+    where a BLAS matrix product accumulates up to ~ rows eps), the blocks' sums in extended
+    precision.
     """
-    m = np.zeros((4, 4), dtype)
-    ones = np.ones(4)
+    if len(q) <= _EXTENDED_ROWS:
+        columns = _scaled_columns(q, w, np.longdouble)
+        return None if columns is None else columns[1] @ columns[0].T
+    upper = np.zeros(10, np.longdouble)  # the entries on and above the diagonal, by rows
     for start in range(0, len(q), _BLOCK_ROWS):
         rows = slice(start, start + _BLOCK_ROWS)
-        block = q[rows]
-        with np.errstate(over='ignore'):  # an overflow is unsafe
-            norm2 = np.square(block) @ ones
-        if not (norm2.min() >= _SAFE_NORM2_MIN and norm2.max() <= _SAFE_NORM2_MAX):  # also NaN
+        columns = _scaled_columns(q[rows], None if w is None else w[rows], np.float64)
+        if columns is None:
             return None
-        if dtype is not np.float64:
-            block = block.astype(dtype)
-            norm2 = np.square(block) @ ones.astype(dtype)
-        m += (block.T * (1.0 / norm2 if w is None else w[rows] / norm2)) @ block
-    return m
+        plain, scaled = columns
+        upper += np.concatenate([np.add.reduce(scaled[row] * plain[row:], axis=-1)
+                                 for row in range(4)])
+    return upper[_FROM_UPPER]
+
+
+def _scaled_columns(q, w, dtype):
+    """
+    Return ``(q^T, q^T w / |q|^2)`` (4, n) contiguous in `dtype`, or None if unsafe.
+
+    None if some squared norm leaves the safe range (also for zeros and non-finite values).
+    """
+    columns = np.ascontiguousarray(q.T, dtype)
+    with np.errstate(over='ignore'):  # an overflow is unsafe
+        norm2 = np.add.reduce(np.square(columns), axis=0)
+    if not (norm2.min() >= _SAFE_NORM2_MIN and norm2.max() <= _SAFE_NORM2_MAX):  # also NaN
+        return None
+    return columns, columns * (1.0 / norm2 if w is None else w / norm2)
+
+
+# The entries of M on and above the diagonal, row by row, are those of the full matrix at
+# _UPPER_ROWS, _UPPER_COLUMNS; _FROM_UPPER gives each entry of the full matrix among them.
+_UPPER_ROWS, _UPPER_COLUMNS = np.triu_indices(4)
+_FROM_UPPER = np.zeros((4, 4), int)
+_FROM_UPPER[_UPPER_ROWS, _UPPER_COLUMNS] = _FROM_UPPER[_UPPER_COLUMNS, _UPPER_ROWS] = range(10)
 
 
 def _refined_top_vector(m, values, vectors):
     """
-    Return the top eigenvector of symmetric `m` (..., 4, 4), refined, in extended precision.
+    Return the top eigenvector of symmetric `m` (..., 4, 4), refined.
 
     `values` and `vectors` are ``eigh`` of `m` rounded to double.  One first-order
     perturbation step: with ``v`` the top vector, ``r = m v - (v . m v) v`` the residual
     and ``(lambda_k, v_k)`` the other eigenpairs, ``v + sum_k v_k (v_k . r) /
     (lambda_top - lambda_k)``.  ``r`` cancels to a few rounding errors of ``m v``, so it
-    is computed in ``np.longdouble``; the step then removes ``eigh``'s error and that of
-    rounding `m` to double.  The result is normalized in extended precision and then
-    rounded (unit within an eps).
+    is computed in ``np.longdouble``, and so are the sum and its normalization
+    before the final rounding: the step removes ``eigh``'s error and that of rounding `m`
+    to double, the result is unit within an eps.
     """
-    basis = vectors.astype(np.longdouble)
-    top = basis[..., :, 3:]
+    top = vectors[..., :, 3:]  # (..., 4, 1)
     image = m.astype(np.longdouble) @ top
-    along = np.swapaxes(basis, -1, -2)
-    projected = along @ image  # (v_k . m v)
-    overlap = along @ top  # (v_k . v): rounding errors of eigh's orthogonality
-    residual = projected[..., :3, 0] - projected[..., 3:, 0] * overlap[..., :3, 0]
-    with np.errstate(divide='ignore', invalid='ignore'):
-        coefficient = residual / (values[..., 3:] - values[..., :3])
+    residual = image - (np.swapaxes(image, -1, -2) @ top) * top
+    projected = (np.swapaxes(vectors, -1, -2) @ residual)[..., 0]  # (v_k . r), k = 0 ... 3
+    gap = values[..., 3:] - values  # its last entry, 0, is skipped as a repeated eigenvalue
+    coefficient = np.divide(projected, gap, out=np.zeros(projected.shape, projected.dtype),
+                            where=gap > 0.0)
     coefficient = np.where(np.abs(coefficient) <= _REFINE_MAX, coefficient, 0.0)
-    refined = top[..., 0] + (basis[..., :, :3] @ coefficient[..., None])[..., 0]
-    refined /= np.sqrt(np.square(refined).sum(axis=-1, keepdims=True))
-    return refined.astype(np.float64)
+    refined = vectors @ coefficient[..., None] + top
+    refined /= np.sqrt(np.swapaxes(refined, -1, -2) @ refined)
+    return refined[..., 0].astype(np.float64)
