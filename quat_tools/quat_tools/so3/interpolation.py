@@ -27,7 +27,8 @@ import numpy as np
 
 from ._common import (
     _BLOCK_ROWS, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _as_angle_array, _as_array, _broadcast_lead,
-    _canonicalize_unit, _check_finite, _shape_mismatch, _single_floats, _unit_quat)
+    _canonical_floats, _canonicalize_unit, _check_finite, _shape_mismatch, _single_floats,
+    _unit_quat)
 from ._angles import _array_half_cos_sin, _float_half_cos_sin
 from .quaternions import conjugate, multiply
 from .axangles import quat_to_axis_angle
@@ -153,7 +154,7 @@ def average(qs, weights=None):
     signs of the inputs do not matter.  The eigenvector of ``eigh`` is refined
     by one first-order perturbation step whose residual ``M v - (v . M v) v``
     is computed in extended precision (``np.longdouble``).  ``M`` is accumulated
-    in extended precision up to 64 quaternions, beyond from products in double
+    in extended precision up to 128 quaternions, beyond from products in double
     (for shape (n, 4), summed pairwise).  Where ``np.longdouble`` is plain
     double (as on Windows), these steps run in double.
 
@@ -204,11 +205,14 @@ def average(qs, weights=None):
             unit = unit.astype(np.longdouble)
         m = np.einsum('n,n...i,n...j->...ij', np.ones(len(q)) if w is None else w, unit, unit)
     values, vectors = np.linalg.eigh(m.astype(np.float64))
-    return _canonicalize_unit(_refined_top_vector(m, values, vectors))
+    refined = _refined_top_vector(m, values, vectors)
+    if refined.ndim == 1:
+        return np.array(_canonical_floats(refined.tolist()))  # cheaper for one
+    return _canonicalize_unit(refined)
 
 
 # Up to this many quaternions, average() computes every product of M in extended precision.
-_EXTENDED_ROWS = 64
+_EXTENDED_ROWS = 128
 
 # A refinement coefficient above this means a near-repeated largest eigenvalue, where the
 # first-order step is not valid (and the maximizer is ill-determined): that one is skipped.
@@ -274,14 +278,13 @@ def _refined_top_vector(m, values, vectors):
     before the final rounding: the step removes ``eigh``'s error and that of rounding `m`
     to double, the result is unit within an eps.
     """
-    top = vectors[..., :, 3:]  # (..., 4, 1)
-    image = m.astype(np.longdouble) @ top
+    top = vectors[..., :, 3:].astype(np.longdouble)  # (..., 4, 1)
+    image = m @ top
     residual = image - (np.swapaxes(image, -1, -2) @ top) * top
-    projected = (np.swapaxes(vectors, -1, -2) @ residual)[..., 0]  # (v_k . r), k = 0 ... 3
-    gap = values[..., 3:] - values  # its last entry, 0, is skipped as a repeated eigenvalue
-    coefficient = np.divide(projected, gap, out=np.zeros(projected.shape, projected.dtype),
-                            where=gap > 0.0)
-    coefficient = np.where(np.abs(coefficient) <= _REFINE_MAX, coefficient, 0.0)
+    projected = (np.swapaxes(vectors, -1, -2) @ residual.astype(np.float64))[..., 0]
+    gap = values[..., 3:] - values  # its last entry, 0, is skipped like a repeated eigenvalue
+    valid = gap * _REFINE_MAX > np.abs(projected)  # |coefficient| < _REFINE_MAX
+    coefficient = np.divide(projected, gap, out=np.zeros_like(projected), where=valid)
     refined = vectors @ coefficient[..., None] + top
     refined /= np.sqrt(np.swapaxes(refined, -1, -2) @ refined)
     return refined[..., 0].astype(np.float64)
