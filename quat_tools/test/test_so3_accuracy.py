@@ -73,6 +73,33 @@ def test_error_at_most_the_best_peer_plus_half_an_eps(measured, name):
         assert lock['so3'].max * float(X.EPS) <= 2.01e-7
 
 
+# Where np.longdouble is double, average() has no extended precision for its refinement.
+EXTENDED_PRECISION = np.finfo(np.longdouble).eps < np.finfo(np.float64).eps
+
+
+@pytest.mark.skipif(not EXTENDED_PRECISION, reason='np.longdouble is double on this platform')
+def test_average_is_within_one_eps_of_exact(measured):
+    """M and the refinement's residual in extended precision: about correctly rounded."""
+    errors = measured['average'][2]['so3']
+    assert max(errors) <= 1.0, max(errors)
+
+
+def test_average_of_many_quaternions_is_at_least_as_accurate_as_scipy():
+    """Groups of 1000 (the pairwise sums of products beyond the extended-precision M)."""
+    rng = np.random.default_rng(2027)
+    ours, theirs = [], []
+    for group in range(6):
+        q = rng.standard_normal((1000, 4)) * rng.uniform(0.1, 10.0, (1000, 1))
+        if group % 2:  # clustered: one rotation plus noise of 1e-6 ... 1e-1
+            q = q[0] * rng.uniform(0.5, 2.0, (1000, 1)) + \
+                10.0 ** rng.uniform(-6, -1) * rng.standard_normal((1000, 4))
+        w = rng.uniform(0.0, 3.0, 1000)
+        exact = X.average([X.quat(row) for row in q], [X._m(v) for v in w])
+        ours.append(float(X.err_quat(so3.average(q, w), exact)))
+        theirs.append(float(X.err_quat(Rotation.from_quat(q).mean(weights=w).as_quat(), exact)))
+    assert max(ours) <= max(theirs) + 0.5, (ours, theirs)
+
+
 QUATERNION_OPS = ('normalize', 'canonicalize', 'conjugate', 'inverse', 'multiply', 'compose',
                   'matrix_to_quat', 'axis_angle_to_quat', 'rotvec_to_quat', 'euler_to_quat',
                   'slerp', 'interpolate', 'average', 'sample_uniform', 'sample_super_fibonacci',

@@ -135,6 +135,7 @@ def test_interpolate_refuses_a_step_too_small_for_memory(max_step):
 
 
 BLOCK = so3._common._BLOCK_ROWS
+EXTENDED = so3.interpolation._EXTENDED_ROWS  # average's M in extended precision up to it
 
 
 def _geodesic_oracle(q0, q1, t):
@@ -171,7 +172,7 @@ def test_average_of_one_rotation_is_itself():
     assert so3.average(np.ones((1, 3, 4))).shape == (3, 4)
 
 
-@pytest.mark.parametrize('n', [2, BLOCK, BLOCK + 1, 2 * BLOCK + 3])
+@pytest.mark.parametrize('n', [2, EXTENDED, EXTENDED + 1, BLOCK, BLOCK + 1, 2 * BLOCK + 3])
 def test_average_row_blocks_match_scipy(n):
     rng = np.random.default_rng(n)
     center = Rotation.random(random_state=n)
@@ -185,3 +186,16 @@ def test_average_row_blocks_match_scipy(n):
     qs[-1] *= 1e-170  # an extreme norm: the validating, scale-invariant path
     assert_same_rotation(so3.average(qs)[None], ref, atol=1e-12)
     assert_same_rotation(so3.average(qs, weights)[None], ref_weighted, atol=1e-12)
+
+
+@pytest.mark.parametrize('gap', [0.0, 1e-15, 1e-9])
+def test_average_with_a_repeated_largest_eigenvalue_is_a_maximizer(gap):
+    """Two orthogonal rotations of (nearly) equal weight: the refinement step must not blow up."""
+    qs = np.array([[0.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 0.0], [0.0, 0.6, 0.8, 0.0]])
+    weights = np.array([1.0, 1.0 + gap, 0.25])
+    for order in ([0, 1, 2], [1, 0, 2], [2, 1, 0]):
+        q = so3.average(qs[order], weights[order])
+        assert_canonical_unit(q[None])
+        objective = float(np.sum(weights * (qs @ q) ** 2))
+        largest = np.linalg.eigvalsh((qs.T * weights) @ qs)[-1]  # = 1 + gap
+        assert objective >= largest * (1.0 - 4e-16), (order, q, objective, largest)
