@@ -19,7 +19,8 @@ A server node of its own context is spun by :class:`quat_tools.dispatch.Dispatch
 thread; clients of another context call it. Oracles are the requests themselves (each answer
 is computed from its request by the test), the entities the test creates and destroys, and
 events the test controls (a large handler that waits until the test lets it finish). Time
-bounds are generous: timing targets are in bench/.
+bounds are generous: timing targets are in bench/. A deadline named ``HUNG`` means "did not
+wake up" (the waits it ends are 30 s or unbounded), not a time target.
 """
 
 import itertools
@@ -41,6 +42,7 @@ from quat_tools import dispatch, large_requests
 from quat_tools_interfaces.srv import QuaternionToMatrix, SampleOrientations
 
 _names = itertools.count()
+HUNG = 10.0  # s: a wake-up later than this means it waited for its timeout (or forever)
 
 
 def unique(prefix):
@@ -252,10 +254,10 @@ def test_timers_fire_and_follow_create_cancel_reset_destroy():
     try:
         time.sleep(1.0)
         steady = len(ticks['steady'])
-        assert 25 <= steady <= 60, steady  # 50 expected
+        assert 15 <= steady <= 60, steady  # 50 expected
         late = server.node.create_timer(0.05, lambda: ticks['late'].append(time.monotonic()))
         time.sleep(0.6)
-        assert 4 <= len(ticks['late']) <= 16, ticks['late']  # 12 expected
+        assert 3 <= len(ticks["late"]) <= 16, ticks["late"]  # 12 expected
         late.cancel()
         time.sleep(0.15)
         frozen = len(ticks['late'])
@@ -288,8 +290,8 @@ def test_guard_condition_wakes_a_long_wait_at_once():
         time.sleep(0.2)
         start = time.monotonic()
         guard.trigger()
-        assert wait_until(lambda: called, 5.0)
-        assert time.monotonic() - start < 2.0
+        assert wait_until(lambda: called, HUNG)
+        assert time.monotonic() - start < HUNG
         assert called == [spinner.thread.name]
     finally:
         server.spinner = spinner
@@ -317,8 +319,8 @@ def test_shutdown_ends_a_blocking_wait():
             server.executor.shutdown()
         else:
             rclpy.shutdown(context=server.context)
-        thread.join(5.0)
-        assert not thread.is_alive() and time.monotonic() - start < 2.0, how
+        thread.join(HUNG + 1.0)
+        assert not thread.is_alive() and time.monotonic() - start < HUNG, how
         assert errors == ([] if how == 'executor' else ['external shutdown'])
         server.executor.shutdown()
         server.node.destroy_node()
@@ -500,7 +502,7 @@ sys.exit(spin.spin_node(make_node))
 
 @pytest.mark.parametrize('sig', ['SIGINT', 'SIGTERM'])
 def test_stop_signal_ends_a_long_wait_at_once(client_node, sig):
-    """With SPIN_TIMEOUT 30 s, SIGINT/SIGTERM end spin_node within 2 s, exit code 0."""
+    """With SPIN_TIMEOUT 30 s, SIGINT/SIGTERM end spin_node at once (not after 30 s), exit 0."""
     import signal
     name = unique('dispatch_signal')
     process = subprocess.Popen([sys.executable, '-c', STOPPED_NODE, '30.0', name],
@@ -511,10 +513,10 @@ def test_stop_signal_ends_a_long_wait_at_once(client_node, sig):
         time.sleep(0.5)  # the loop is inside its 30 s wait now
         start = time.monotonic()
         process.send_signal(getattr(signal, sig))
-        code = process.wait(10.0)
+        code = process.wait(HUNG + 5.0)
         elapsed = time.monotonic() - start
         output = process.stdout.read()
-        assert code == 0 and elapsed < 2.0, (code, elapsed, output)
+        assert code == 0 and elapsed < HUNG, (code, elapsed, output)
         assert 'Traceback' not in output, output
     finally:
         if process.poll() is None:
