@@ -257,7 +257,7 @@ def test_timers_fire_and_follow_create_cancel_reset_destroy():
         assert 15 <= steady <= 60, steady  # 50 expected
         late = server.node.create_timer(0.05, lambda: ticks['late'].append(time.monotonic()))
         time.sleep(0.6)
-        assert 3 <= len(ticks["late"]) <= 16, ticks["late"]  # 12 expected
+        assert 3 <= len(ticks['late']) <= 16, ticks['late']  # 12 expected
         late.cancel()
         time.sleep(0.15)
         frozen = len(ticks['late'])
