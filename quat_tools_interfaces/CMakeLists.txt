@@ -25,6 +25,8 @@ set(srv_files
   "srv/InterpolateOrientations.srv"
   "srv/AverageOrientations.srv"
   "srv/NearestOrientation.srv"
+  "srv/AlignVectors.srv"
+  "srv/SplineOrientations.srv"
 )
 
 rosidl_generate_interfaces(${PROJECT_NAME}

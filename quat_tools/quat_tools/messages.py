@@ -72,6 +72,16 @@ def vector_to_msg(v):
     return Vector3(x=x, y=y, z=z)
 
 
+def vectors_from_msgs(msgs):
+    """Return a sequence of ``geometry_msgs/Vector3`` as an array of shape (n, 3)."""
+    return np.array([(m.x, m.y, m.z) for m in msgs], dtype=float).reshape(-1, 3)
+
+
+def vectors_to_msgs(vectors):
+    """Return an array of shape (n, 3) as a list of ``geometry_msgs/Vector3``."""
+    return [Vector3(x=x, y=y, z=z) for x, y, z in vectors.tolist()]
+
+
 def matrix_from_msg(values):
     """Return a row-major ``float64[9]`` field as an array of shape (3, 3)."""
     return np.asarray(values, dtype=float).reshape(3, 3)

@@ -29,6 +29,7 @@ import math
 import reprlib
 import sys
 import time
+import warnings
 
 import numpy as np
 from rclpy.exceptions import ParameterException
@@ -207,7 +208,8 @@ class QuatToolsNode(Node):
     def _orientation_distance(self, request, response, notes):
         a = self._fields.quaternion(request.a, 'a', notes)
         b = self._fields.quaternion(request.b, 'b', notes)
-        response.angle = float(so3.distance(a, b))
+        response.angle = float(so3.distance(a, b, symmetry=self._fields.symmetry(
+            request.symmetry)))
 
     def _sample_orientations(self, request, response, notes):
         method = request.method or 'random'
@@ -257,7 +259,11 @@ class QuatToolsNode(Node):
             self._fields.check_count('steps', math.ceil(steps_needed) + 1, limit)
             with as_fields(max_step='max_step_angle'):
                 path = so3.interpolate(a, b, max_step=max_step)
-        if request.compact:
+        self._fill_path(response, path, request.compact)
+
+    def _fill_path(self, response, path, compact):
+        """Answer orientations (n, 4) in ``orientations_array`` (compact) or ``orientations``."""
+        if compact:
             response.orientations_array = messages.quats_to_array_msg(
                 path, self.settings.frame_id, self.get_clock().now().to_msg())
         else:
@@ -278,9 +284,38 @@ class QuatToolsNode(Node):
         # so3.nearest normalizes the candidates itself (by row blocks): validated only here.
         candidates = self._fields.orientations(
             request, 'candidates', 'candidates_array', notes, unit=False)
-        index, angle, angles = so3.nearest(query, candidates)
+        symmetry = self._fields.symmetry(request.symmetry, len(candidates))
+        index, angle, angles = so3.nearest(query, candidates, symmetry=symmetry)
         response.index, response.angle = int(index), float(angle)
         messages.set_float64_field(response, 'angles', messages.float64_field(angles))
+
+    def _align_vectors(self, request, response, notes):
+        a, b, weights = self._fields.vector_pairs(request)
+        exact = len(a) == 1 or (weights is not None and math.inf in weights)
+        unique = so3.alignment_is_unique(a, b, weights)
+        with warnings.catch_warnings():  # not unique: said in the message instead
+            warnings.simplefilter('ignore', so3.AlignmentWarning)
+            q, rssd, *sensitivity = so3.align_vectors(a, b, weights, return_sensitivity=not exact)
+        response.rotation, response.rssd = messages.quat_to_msg(q), float(rssd)
+        response.sensitivity = messages.matrix_to_msg(
+            sensitivity[0] if unique and not exact else np.full((3, 3), math.nan))
+        if not unique:
+            notes.append('the rotation is not unique (collinear vectors or one pair of '
+                         'opposite vectors): one of the optimal rotations; sensitivity NaN')
+        elif exact:
+            notes.append('sensitivity NaN: not defined for one pair or an infinite weight')
+
+    def _spline_orientations(self, request, response, notes):
+        times, keyframes, queries = self._fields.spline_inputs(request, notes)
+        with as_fields(times='times', qs='keyframes', t='query_times'):
+            spline = so3.RotationSpline(times, keyframes)
+            path, rates, accelerations = (spline(queries, order) for order in range(3))
+        if not (np.isfinite(rates).all() and np.isfinite(accelerations).all()):
+            raise ValueError('`times` are too close for these keyframes: the angular rates '
+                             'or accelerations overflow')
+        self._fill_path(response, path, request.compact)
+        response.angular_rates = messages.vectors_to_msgs(rates)
+        response.angular_accelerations = messages.vectors_to_msgs(accelerations)
 
     # ---------------------------------------------------------------- sampling and the topic
     @staticmethod

@@ -19,11 +19,13 @@ Every refusal of a request is a ``ValueError`` whose message names the request's
 element (`` `orientations[1]` has z = nan ``, `` `matrix[4]` ``, `` `candidates_array.xyzw[13]` ``)
 and says what was wrong and by how much; :func:`as_fields` maps a ``so3`` argument name to the
 field for what only the library checks. :class:`RequestFields` reads the fields that depend on the
-node's parameters (tolerances and list limits) and adds notes such as "normalized".
+node's parameters (tolerances and list limits) and adds notes such as "normalized", including
+the inputs of the vector alignment and spline services and the names of symmetry groups.
 """
 
 from contextlib import contextmanager
 import math
+import re
 import reprlib
 
 import numpy as np
@@ -34,6 +36,10 @@ from quat_tools import messages, so3
 ZERO_NORM = 1e-12
 QUATERNION_COMPONENTS = ('x', 'y', 'z', 'w')
 VECTOR_COMPONENTS = ('x', 'y', 'z')
+# The symmetry groups a request may name (so3.rotation_group, n-fold axes about z).
+SYMMETRY_FORMS = "'C<n>' or 'D<n>' (n >= 1, about z), 'T', 'O' or 'I' (empty = none)"
+SYMMETRY_NAME = re.compile(r'[CD][1-9][0-9]{0,6}|[TOI]')
+POLYHEDRAL_ORDERS = {'T': 12, 'O': 24, 'I': 60}
 
 
 def check_finite(values, field, components=None):
@@ -170,9 +176,9 @@ class RequestFields:
                              f'{float(np.linalg.norm(values[index])):.3g} < {ZERO_NORM:g}')
         return so3.normalize(quats, return_norm=True)
 
-    def _check_length(self, field, length, limit='max_sample_count'):
+    def _check_length(self, field, length, limit='max_sample_count', what='orientation'):
         if length == 0:
-            raise ValueError(f'`{field}` is empty; give at least one orientation')
+            raise ValueError(f'`{field}` is empty; give at least one {what}')
         if length > getattr(self.settings, limit):
             raise ValueError(f'`{field}` has {length} elements, more than {limit} '
                              f'{getattr(self.settings, limit)}')
@@ -215,3 +221,88 @@ class RequestFields:
         if count < 1 or count > getattr(self.settings, limit):
             raise ValueError(f'`{field}` must be in 1 .. {limit} '
                              f'{getattr(self.settings, limit)}, got {count}')
+
+    def symmetry(self, name, count=1):
+        """
+        Return the symmetry group named by a request, or None for an empty name.
+
+        Refuses unknown names (listing the allowed forms) and groups whose order times the
+        ``count`` orientations compared exceeds max_compact_count.
+        """
+        if not name:
+            return None
+        if not SYMMETRY_NAME.fullmatch(name):
+            shown = reprlib.repr(name).replace('`', "'")
+            raise ValueError(f'`symmetry` {shown} is unknown; use {SYMMETRY_FORMS}')
+        order = POLYHEDRAL_ORDERS.get(name) or int(name[1:]) * (2 if name[0] == 'D' else 1)
+        limit = self.settings.max_compact_count
+        if order * count > limit:
+            raise ValueError(f'`symmetry` {name} has {order} rotations, times {count} '
+                             f'orientations more than max_compact_count {limit}')
+        return name
+
+    def vectors(self, msgs, field):
+        """Return a ``Vector3[]`` field as (n, 3): 1 .. max_sample_count finite, non-zero."""
+        self._check_length(field, len(msgs), what='vector')
+        values = messages.vectors_from_msgs(msgs)
+        check_finite(values, field, VECTOR_COMPONENTS)
+        zero = ~values.any(axis=1)
+        if zero.any():
+            raise ValueError(f'`{field}[{int(np.argmax(zero))}]` is a zero vector; give '
+                             'non-zero vectors')
+        return values
+
+    def vector_pairs(self, request):
+        """Return (a, b, weights or None) of an AlignVectors request, refusing what so3 would."""
+        a, b = self.vectors(request.a, 'a'), self.vectors(request.b, 'b')
+        if len(a) != len(b):
+            raise ValueError(f'`b` has {len(b)} vectors for the {len(a)} of a; give one per '
+                             'vector of a')
+        if not len(request.weights):
+            return a, b, None
+        weights = np.asarray(request.weights, dtype=float)
+        if len(weights) != len(a):
+            raise ValueError(f'`weights` has {len(weights)} values for {len(a)} vector pairs; '
+                             'give one per pair, or none for all 1')
+        bad = np.isnan(weights) | (weights < 0.0)
+        if bad.any():
+            index = int(np.argmax(bad))
+            raise ValueError(f'`weights[{index}]` is {float(weights[index])!r}; give weights '
+                             '>= 0 (one may be inf)')
+        infinite = np.flatnonzero(weights == math.inf)
+        if len(infinite) > 1:
+            raise ValueError(f'`weights` has {len(infinite)} infinite values (at '
+                             f'{infinite.tolist()}); at most one pair can be exact')
+        if not weights.any():
+            raise ValueError('`weights` are all 0; give at least one positive weight')
+        return a, b, weights
+
+    def spline_inputs(self, request, notes):
+        """Return (times (n,), unit keyframes (n, 4), query times (m,)) of a spline request."""
+        keyframes = self.orientations(request, 'keyframes', 'keyframes_array', notes)
+        field = 'keyframes_array' if len(request.keyframes_array.xyzw) else 'keyframes'
+        times = np.asarray(request.times, dtype=float)
+        if len(keyframes) < 2:
+            raise ValueError(f'`{field}` has 1 orientation; a spline needs at least 2')
+        if len(times) != len(keyframes):
+            raise ValueError(f'`times` has {len(times)} values for {len(keyframes)} keyframes; '
+                             'give one per keyframe')
+        check_finite(times, 'times')
+        with np.errstate(over='ignore'):
+            step = np.diff(times)
+        bad = ~(step > 0.0) | (step == math.inf)
+        if bad.any():
+            index = int(np.argmax(bad)) + 1
+            raise ValueError(f'`times[{index}]` is {float(times[index])!r} after '
+                             f'{float(times[index - 1])!r}; give strictly increasing times '
+                             'less than 1.8e308 apart')
+        queries = np.asarray(request.query_times, dtype=float)
+        self._check_length('query_times', len(queries), self.count_limit(request.compact),
+                           what='time')
+        check_finite(queries, 'query_times')
+        outside = (queries < times[0]) | (queries > times[-1])
+        if outside.any():
+            index = int(np.argmax(outside))
+            raise ValueError(f'`query_times[{index}]` is {float(queries[index])!r}, outside '
+                             f'the keyframe times [{float(times[0])!r}, {float(times[-1])!r}]')
+        return times, keyframes, queries

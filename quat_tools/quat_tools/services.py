@@ -43,12 +43,15 @@ SERVICE_TYPES = {
     'interpolate_orientations': srv.InterpolateOrientations,
     'average_orientations': srv.AverageOrientations,
     'nearest_orientation': srv.NearestOrientation,
+    'align_vectors': srv.AlignVectors,
+    'spline_orientations': srv.SplineOrientations,
 }
 
 # Services that answer in compact form with `compact: true`: name -> QuaternionArray field.
 COMPACT_RESPONSES = {
     'sample_orientations': 'quaternions',
     'interpolate_orientations': 'orientations_array',
+    'spline_orientations': 'orientations_array',
 }
 
 SAMPLES_TOPIC = 'sampled_orientations'
