@@ -23,7 +23,8 @@ from quat_tools import so3
 
 PACKAGE_DIR = os.path.join(os.path.dirname(__file__), '..', 'quat_tools', 'so3')
 MODULES = sorted(name[:-3] for name in os.listdir(PACKAGE_DIR) if name.endswith('.py'))
-ALLOWED_IMPORTS = {'functools', 'math', 'numbers', 'operator', 'reprlib', 'types', 'numpy'}
+ALLOWED_IMPORTS = {'functools', 'math', 'numbers', 'operator', 'reprlib', 'types', 'warnings',
+                   'numpy'}
 ROS_PACKAGES = ('rclpy', 'rcl_interfaces', 'geometry_msgs', 'std_msgs', 'builtin_interfaces',
                 'quat_tools_interfaces', 'rosidl_runtime_py')
 # The public names of the single-module so3 this package replaced.
@@ -33,7 +34,9 @@ PUBLIC_NAMES = {
     'matrix_to_axis_angle', 'axis_angle_to_matrix', 'quat_to_rotvec', 'rotvec_to_quat',
     'quat_to_euler', 'euler_to_quat', 'distance', 'matrix_distance', 'orthogonality_error',
     'nearest_rotation', 'sample_uniform', 'sample_super_fibonacci', 'sample_near', 'slerp',
-    'interpolate', 'average', 'nearest'}
+    'interpolate', 'average', 'nearest',
+    # issue 16
+    'align_vectors', 'alignment_is_unique', 'AlignmentWarning'}
 
 
 def parsed(module):

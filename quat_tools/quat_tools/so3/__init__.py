@@ -80,6 +80,7 @@ from .euler import EULER_AXES, euler_to_quat, quat_to_euler
 from .metrics import distance, matrix_distance, nearest
 from .sampling import sample_uniform, sample_super_fibonacci, sample_near
 from .interpolation import slerp, interpolate, average
+from .alignment import AlignmentWarning, align_vectors, alignment_is_unique
 
 __all__ = [
     'EULER_AXES',
@@ -90,4 +91,5 @@ __all__ = [
     'distance', 'matrix_distance', 'orthogonality_error', 'nearest_rotation',
     'sample_uniform', 'sample_super_fibonacci', 'sample_near',
     'slerp', 'interpolate', 'average', 'nearest',
+    'align_vectors', 'alignment_is_unique', 'AlignmentWarning',
 ]
