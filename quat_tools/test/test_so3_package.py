@@ -36,7 +36,7 @@ PUBLIC_NAMES = {
     'nearest_rotation', 'sample_uniform', 'sample_super_fibonacci', 'sample_near', 'slerp',
     'interpolate', 'average', 'nearest',
     # issue 16
-    'align_vectors', 'alignment_is_unique', 'AlignmentWarning'}
+    'align_vectors', 'alignment_is_unique', 'AlignmentWarning', 'RotationSpline'}
 
 
 def parsed(module):

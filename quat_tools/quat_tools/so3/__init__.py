@@ -81,6 +81,7 @@ from .metrics import distance, matrix_distance, nearest
 from .sampling import sample_uniform, sample_super_fibonacci, sample_near
 from .interpolation import slerp, interpolate, average
 from .alignment import AlignmentWarning, align_vectors, alignment_is_unique
+from .splines import RotationSpline
 
 __all__ = [
     'EULER_AXES',
@@ -91,5 +92,5 @@ __all__ = [
     'distance', 'matrix_distance', 'orthogonality_error', 'nearest_rotation',
     'sample_uniform', 'sample_super_fibonacci', 'sample_near',
     'slerp', 'interpolate', 'average', 'nearest',
-    'align_vectors', 'alignment_is_unique', 'AlignmentWarning',
+    'align_vectors', 'alignment_is_unique', 'AlignmentWarning', 'RotationSpline',
 ]
