@@ -93,8 +93,9 @@ class ServiceCaller:
         Call service ``name`` with ``compact: true``; return its orientations as an (n, 4) array.
 
         For the services of ``COMPACT_RESPONSES`` (sample_orientations,
-        interpolate_orientations, spline_orientations). The array is a view of the response's ``QuaternionArray``
-        (no copy). Raises ``ValueError`` with the node's message when it refuses the request.
+        interpolate_orientations, spline_orientations). The array is a view of the response's
+        ``QuaternionArray`` (no copy). Raises ``ValueError`` with the node's message when it
+        refuses the request.
         """
         response = self.call(name, timeout_sec=timeout_sec, compact=True, **fields)
         if not response.success:

@@ -295,7 +295,8 @@ class QuatToolsNode(Node):
         unique = so3.alignment_is_unique(a, b, weights)
         with warnings.catch_warnings():  # not unique: said in the message instead
             warnings.simplefilter('ignore', so3.AlignmentWarning)
-            q, rssd, *sensitivity = so3.align_vectors(a, b, weights, return_sensitivity=not exact)
+            q, rssd, *sensitivity = so3.align_vectors(
+                a, b, weights, return_sensitivity=not exact)
         response.rotation, response.rssd = messages.quat_to_msg(q), float(rssd)
         response.sensitivity = messages.matrix_to_msg(
             sensitivity[0] if unique and not exact else np.full((3, 3), math.nan))
@@ -307,10 +308,13 @@ class QuatToolsNode(Node):
 
     def _spline_orientations(self, request, response, notes):
         times, keyframes, queries = self._fields.spline_inputs(request, notes)
-        with as_fields(times='times', qs='keyframes', t='query_times'):
+        try:
             spline = so3.RotationSpline(times, keyframes)
             path, rates, accelerations = (spline(queries, order) for order in range(3))
-        if not (np.isfinite(rates).all() and np.isfinite(accelerations).all()):
+            finite = np.isfinite(rates).all() and np.isfinite(accelerations).all()
+        except ValueError:  # valid inputs: only a value inside so3 can have overflowed
+            finite = False
+        if not finite:
             raise ValueError('`times` are too close for these keyframes: the angular rates '
                              'or accelerations overflow')
         self._fill_path(response, path, request.compact)
