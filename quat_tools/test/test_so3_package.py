@@ -23,8 +23,8 @@ from quat_tools import so3
 
 PACKAGE_DIR = os.path.join(os.path.dirname(__file__), '..', 'quat_tools', 'so3')
 MODULES = sorted(name[:-3] for name in os.listdir(PACKAGE_DIR) if name.endswith('.py'))
-ALLOWED_IMPORTS = {'functools', 'math', 'numbers', 'operator', 'reprlib', 'types', 'warnings',
-                   'numpy'}
+ALLOWED_IMPORTS = {'fractions', 'functools', 'math', 'numbers', 'operator', 'reprlib', 'types',
+                   'warnings', 'numpy'}
 ROS_PACKAGES = ('rclpy', 'rcl_interfaces', 'geometry_msgs', 'std_msgs', 'builtin_interfaces',
                 'quat_tools_interfaces', 'rosidl_runtime_py')
 # The public names of the single-module so3 this package replaced.
@@ -36,7 +36,8 @@ PUBLIC_NAMES = {
     'nearest_rotation', 'sample_uniform', 'sample_super_fibonacci', 'sample_near', 'slerp',
     'interpolate', 'average', 'nearest',
     # issue 16
-    'align_vectors', 'alignment_is_unique', 'AlignmentWarning', 'RotationSpline'}
+    'align_vectors', 'alignment_is_unique', 'AlignmentWarning', 'RotationSpline',
+    'rotation_group', 'reduce'}
 
 
 def parsed(module):

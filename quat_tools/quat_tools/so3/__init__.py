@@ -77,6 +77,7 @@ from .axangles import (
     quat_to_axis_angle, axis_angle_to_quat, matrix_to_axis_angle, axis_angle_to_matrix,
     quat_to_rotvec, rotvec_to_quat)
 from .euler import EULER_AXES, euler_to_quat, quat_to_euler
+from .groups import rotation_group, reduce
 from .metrics import distance, matrix_distance, nearest
 from .sampling import sample_uniform, sample_super_fibonacci, sample_near
 from .interpolation import slerp, interpolate, average
@@ -93,4 +94,5 @@ __all__ = [
     'sample_uniform', 'sample_super_fibonacci', 'sample_near',
     'slerp', 'interpolate', 'average', 'nearest',
     'align_vectors', 'alignment_is_unique', 'AlignmentWarning', 'RotationSpline',
+    'rotation_group', 'reduce',
 ]

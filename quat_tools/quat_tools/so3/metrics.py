@@ -16,9 +16,10 @@
 Distances on SO(3) and the nearest-candidate query.
 
 Convention: the geodesic distance of two rotations is the rotation angle of ``R1^T R2`` (of
-``q1^-1 q2``) in ``[0, pi]``, insensitive to ``q`` vs ``-q``.
+``q1^-1 q2``) in ``[0, pi]``, insensitive to ``q`` vs ``-q``; with a symmetry group ``G`` of
+the object, the smallest angle of ``q1^-1 q2 g`` over ``g`` in ``G``.
 
-Imports: :mod:`._common`, :mod:`.matrices`, :mod:`.quaternions`.
+Imports: :mod:`._common`, :mod:`.groups`, :mod:`.matrices`, :mod:`.quaternions`.
 """
 
 import functools
@@ -27,12 +28,13 @@ import numpy as np
 
 from ._common import (
     _ARRAY_OPS, _FLOAT_OPS, _MODERATE_NORM2, _array_sum_squares, _as_array, _blockwise,
-    _broadcast_lead, _float_moderate, _moderate_quat, _single_floats)
+    _broadcast_lead, _float_moderate, _moderate_quat, _single_floats, _stack_last)
+from .groups import _symmetry_quats, _times_best
 from .matrices import matrix_to_quat
 from .quaternions import _hamilton
 
 
-def distance(q1, q2):
+def distance(q1, q2, symmetry=None):
     """
     Return the geodesic distance on SO(3) between rotations.
 
@@ -41,6 +43,10 @@ def distance(q1, q2):
     q1, q2 : array_like, shape (..., 4)
         Quaternions ``[x, y, z, w]`` (any non-zero norm); leading dimensions
         broadcast.  ``q`` and ``-q`` are the same rotation.
+    symmetry : str or array_like, shape (m, 4), optional
+        Symmetries of the object: a group name of :func:`rotation_group` (about z,
+        e.g. ``'C4'``, ``'D6'``, ``'O'``) or quaternions.  The distance is then the
+        smallest one from `q1` to ``q2 g`` over the elements ``g``.
 
     Returns
     -------
@@ -56,7 +62,7 @@ def distance(q1, q2):
     ------
     ValueError
         Invalid quaternions, or leading dimensions of `q1` and `q2` that do
-        not broadcast (the message gives both shapes).
+        not broadcast (the message gives both shapes), an unknown `symmetry`.
 
     References
     ----------
@@ -64,6 +70,8 @@ def distance(q1, q2):
        (metric on SO(3) and on the sphere of unit quaternions).
 
     """
+    if symmetry is not None:
+        return _symmetric_distance(q1, q2, _symmetry_quats(symmetry))
     p_single = _single_floats(q1, 4)
     q_single = _single_floats(q2, 4)
     if p_single is not None and q_single is not None:
@@ -76,6 +84,18 @@ def distance(q1, q2):
     _broadcast_lead(('q1', p, 1), ('q2', q, 1))
     return _geodesic_distance(_ARRAY_OPS, [p[..., n] for n in range(4)],
                               [q[..., n] for n in range(4)])
+
+
+def _symmetric_distance(q1, q2, group):
+    """Smallest distance from `q1` to ``q2 g``, g in `group` (m, 4)."""
+    p = _moderate_quat(q1, 'q1')
+    q = _moderate_quat(q2, 'q2')
+    lead = _broadcast_lead(('q1', p, 1), ('q2', q, 1))
+    p, q = (np.broadcast_to(a, lead + (4,)).reshape(-1, 4) for a in (p, q))
+    px, py, pz, pw = p.T
+    product = _stack_last(_hamilton((-px, -py, -pz, pw), q.T), (len(p),))  # q1* q2
+    return _geodesic_distance_of_product(_ARRAY_OPS, *_times_best(
+        product, group).T).reshape(lead)[()]
 
 
 def _distance_block(p, q):
@@ -138,7 +158,7 @@ def matrix_distance(R1, R2, tolerance=1e-3, project=False):
 _FLOAT_NEAREST_MAX = 8
 
 
-def nearest(query, candidates):
+def nearest(query, candidates, symmetry=None):
     """
     Return the candidate rotation closest to `query` (geodesic distance).
 
@@ -148,6 +168,9 @@ def nearest(query, candidates):
         Query quaternions (any non-zero norm).
     candidates : array_like, shape (m, 4)
         Candidate quaternions, m >= 1.
+    symmetry : str or array_like, shape (k, 4), optional
+        Symmetries of the object, as in :func:`distance`: the distance to a
+        candidate ``c`` is the smallest one to ``c g`` over the group.
 
     Returns
     -------
@@ -164,15 +187,43 @@ def nearest(query, candidates):
        (metric on SO(3)).
 
     """
+    if symmetry is not None:
+        return _symmetric_nearest(query, candidates, _symmetry_quats(symmetry))
     single = _single_floats(query, 4)
     if single is None:
         query = _moderate_quat(query, 'query')
     else:
         query = np.array(_float_moderate(single))
+    candidates = _check_candidates(candidates)
+    return _nearest_of(query, candidates)
+
+
+def _check_candidates(candidates):
     candidates = _as_array(candidates, 'candidates', (4,))
     if candidates.ndim != 2 or len(candidates) == 0:
         raise ValueError(
             f'Expected `candidates` to have shape (m, 4) with m >= 1, got {candidates.shape}.')
+    return candidates
+
+
+def _symmetric_nearest(query, candidates, group):
+    """:func:`nearest` with the distances of :func:`_symmetric_distance`."""
+    query = _moderate_quat(query, 'query')
+    candidates = _moderate_quat(_check_candidates(candidates), 'candidates')
+    angles = _symmetric_distance(query[..., None, :], candidates, group)
+    return _pick(angles)
+
+
+def _pick(angles):
+    index = angles.argmin(axis=-1)
+    angle = np.take_along_axis(angles, index[..., None], axis=-1)[..., 0]
+    if index.ndim == 0:
+        return int(index), float(angle), angles
+    return index, angle, angles
+
+
+def _nearest_of(query, candidates):
+    """:func:`nearest` of a validated query (moderate norms) and candidates (m, 4)."""
     angles = None
     if query.ndim == 1 and len(candidates) > _FLOAT_NEAREST_MAX:
         # One query, many candidates: q* c is linear in c, one matrix product (BLAS) per
@@ -192,11 +243,7 @@ def nearest(query, candidates):
         else:
             angles = _geodesic_distance(_ARRAY_OPS, [query[..., None, n] for n in range(4)],
                                         [candidates[:, n] for n in range(4)])
-    index = angles.argmin(axis=-1)
-    angle = np.take_along_axis(angles, index[..., None], axis=-1)[..., 0]
-    if index.ndim == 0:
-        return int(index), float(angle), angles
-    return index, angle, angles
+    return _pick(angles)
 
 
 def _block_distances(matrix, rows):
