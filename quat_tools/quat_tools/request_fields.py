@@ -40,6 +40,8 @@ VECTOR_COMPONENTS = ('x', 'y', 'z')
 SYMMETRY_FORMS = "'C<n>' or 'D<n>' (n >= 1, about z), 'T', 'O' or 'I' (empty = none)"
 SYMMETRY_NAME = re.compile(r'[CD][1-9][0-9]{0,6}|[TOI]')
 POLYHEDRAL_ORDERS = {'T': 12, 'O': 24, 'I': 60}
+# Largest group order a request may name: so3 keeps recently used groups (each order x 32 bytes).
+MAX_SYMMETRY_ORDER = 1000
 
 
 def check_finite(values, field, components=None):
@@ -226,8 +228,9 @@ class RequestFields:
         """
         Return the symmetry group named by a request, or None for an empty name.
 
-        Refuses unknown names (listing the allowed forms) and groups whose order times the
-        ``count`` orientations compared exceeds max_compact_count.
+        Refuses unknown names (listing the allowed forms), groups of more than
+        MAX_SYMMETRY_ORDER rotations and groups whose order times the ``count`` orientations
+        compared exceeds max_compact_count.
         """
         if not name:
             return None
@@ -235,6 +238,9 @@ class RequestFields:
             shown = reprlib.repr(name).replace('`', "'")
             raise ValueError(f'`symmetry` {shown} is unknown; use {SYMMETRY_FORMS}')
         order = POLYHEDRAL_ORDERS.get(name) or int(name[1:]) * (2 if name[0] == 'D' else 1)
+        if order > MAX_SYMMETRY_ORDER:
+            raise ValueError(f'`symmetry` {name} has {order} rotations, more than '
+                             f'{MAX_SYMMETRY_ORDER}')
         limit = self.settings.max_compact_count
         if order * count > limit:
             raise ValueError(f'`symmetry` {name} has {order} rotations, times {count} '

@@ -698,8 +698,9 @@ def alignment_spline_symmetry_corner_cases():
         for service in ('orientation_distance', 'nearest_orientation'):
             cases.append(_bad_symmetry_case(np.random.default_rng(len(name)), service))
             cases[-1].fields['symmetry'] = name
-    add('orientation_distance', dict(a=k[0], b=k[1], symmetry='C1000001'), 'bad_symmetry',
-        '`symmetry`', 'max_compact_count')
+    for name in ('C1001', 'D501', 'C9999999'):
+        add('orientation_distance', dict(a=k[0], b=k[1], symmetry=name), 'bad_symmetry',
+            '`symmetry`', 'rotations, more than 1000')
     add('nearest_orientation', dict(query=k[0], candidates_array=oversized_compact(4 * 16_667),
                                     symmetry='I'), 'bad_symmetry', '`symmetry`', '60')
     return cases

@@ -336,8 +336,13 @@ def test_unknown_symmetry_is_refused_with_the_allowed_forms(caller, name):
 
 
 def test_a_group_too_large_for_the_candidates_is_refused(caller):
-    assert_refused(caller.call('orientation_distance', a=GOOD, b=GOOD, symmetry='C1000001'),
-                   ['`symmetry`', '1000001', 'max_compact_count'], 'orientation_distance')
+    for name, order in (('C1001', 1001), ('D501', 1002), ('C9999999', 9999999)):
+        assert_refused(caller.call('orientation_distance', a=GOOD, b=GOOD, symmetry=name),
+                       ['`symmetry`', f'{order} rotations', '1000'], 'orientation_distance')
+    b = Rotation.from_rotvec([0.0, 0.0, 2 * math.pi / 1000 + 1e-3]).as_quat()
+    response = caller.call('orientation_distance', a=Quaternion(w=1.0), b=to_msg(b),
+                           symmetry='C1000')
+    assert response.success and response.angle == pytest.approx(1e-3, abs=1e-12)
     candidates = packed(random_quaternions(16_667, seed=5))  # 60 x 16 667 > 10^6
     assert_refused(caller.call('nearest_orientation', query=GOOD, candidates_array=candidates,
                                symmetry='I'),
