@@ -194,6 +194,24 @@ def test_spline_matches_scipy_and_passes_through_the_keyframes(caller, n):
     np.testing.assert_allclose(path[-n:], canonical, rtol=0, atol=4e-16)  # the keyframes
 
 
+def test_spline_rates_are_the_derivatives_of_its_orientations_in_the_rotating_frame(caller):
+    times, keyframes, _ = spline_case(5, seed=21)
+    step = 1e-6
+    starts = np.linspace(times[0], times[-1] - 2 * step, 7)
+    queries = np.stack([starts, starts + step, starts + 2 * step], axis=1).ravel()
+    response = caller.call('spline_orientations', times=times.tolist(),
+                           keyframes=[to_msg(q) for q in keyframes], query_times=queries.tolist())
+    assert response.success, response.message
+    path = Rotation.from_quat(quats_of(response.orientations))
+    rates = rows_of(response.angular_rates)
+    for i in range(0, len(queries), 3):
+        forward = (path[i].inv() * path[i + 1]).as_rotvec() / step
+        np.testing.assert_allclose(forward, rates[i], rtol=1e-4, atol=1e-4)
+        second = ((path[i + 1].inv() * path[i + 2]).as_rotvec() / step - forward) / step
+        np.testing.assert_allclose(second, rows_of(response.angular_accelerations)[i],
+                                   rtol=0.05, atol=0.05)
+
+
 def test_spline_compact_and_list_forms_agree(caller):
     times, keyframes, queries = spline_case(6, seed=11)
     keyframes[2] *= 3.0  # normalized, said in the message
