@@ -309,14 +309,16 @@ class QuatToolsNode(Node):
     def _spline_orientations(self, request, response, notes):
         times, keyframes, queries = self._fields.spline_inputs(request, notes)
         try:
-            spline = so3.RotationSpline(times, keyframes)
-            path, rates, accelerations = (spline(queries, order) for order in range(3))
+            with np.errstate(all='ignore'):  # an overflow is refused below, not logged
+                spline = so3.RotationSpline(times, keyframes)
+                path, rates, accelerations = (spline(queries, order) for order in range(3))
             finite = np.isfinite(rates).all() and np.isfinite(accelerations).all()
         except ValueError:  # valid inputs: only a value inside so3 can have overflowed
             finite = False
         if not finite:
-            raise ValueError('`times` are too close for these keyframes: the angular rates '
-                             'or accelerations overflow')
+            raise ValueError('`keyframes` and `times` give no finite spline: the angular rates '
+                             'or accelerations overflow (keyframes near 180 degrees apart or '
+                             'times too close); add keyframes in between')
         self._fill_path(response, path, request.compact)
         response.angular_rates = messages.vectors_to_msgs(rates)
         response.angular_accelerations = messages.vectors_to_msgs(accelerations)

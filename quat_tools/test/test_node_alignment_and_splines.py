@@ -297,6 +297,17 @@ def test_very_close_times_overflow_is_refused_not_answered(caller):
         assert_refused(response, ['`times`'], 'spline_orientations')
 
 
+def test_a_spline_that_diverges_is_refused_where_scipy_fails_too(caller):
+    times = np.cumsum(np.random.default_rng(0).uniform(0.0, 1.0, 1000))
+    keyframes = Rotation.random(1000, random_state=0).as_quat()
+    with pytest.raises(ValueError), np.errstate(all='ignore'):  # the oracle diverges as well
+        RotationSpline(times, Rotation.from_quat(keyframes))
+    response = caller.call('spline_orientations', times=times.tolist(),
+                           keyframes_array=packed(keyframes), query_times=times.tolist())
+    assert_refused(response, ['`keyframes`', '`times`', 'overflow', 'in between'],
+                   'spline_orientations')
+
+
 # ------------------------------------------------------------------ symmetry
 
 GROUPS = ['C1', 'C2', 'C4', 'D1', 'D6', 'T', 'O', 'I']
