@@ -174,3 +174,69 @@ def test_peers_agree_on_the_cube_rotations():
     theirs = {tuple(np.rint(m).astype(int).ravel())
               for m in Rotation.create_group('O').as_matrix()}
     assert ours == theirs
+
+
+# ---- the group rotations through every conversion (issue 16) ----
+
+def _exact_axis_angle_floats(m):
+    """Return a cube rotation's axis and angle: user floats, exact unit axis and angle."""
+    axis, angle = cases.cube_axis_angle(m)
+    exact_axis, exact_angle = X.axis_angle(X.quat_of_matrix(X.mat(m)))
+    return axis, angle, np.array([float(c) for c in exact_axis]), float(exact_angle)
+
+
+@pytest.mark.parametrize('index', range(len(ROTATIONS)))
+def test_cube_rotations_are_exact_through_every_conversion(index):
+    m = ROTATIONS[index]
+    q = cases.exact_quaternion(m)
+    axis, angle, unit_axis, exact_angle = _exact_axis_angle_floats(m)
+    # the user's float of the angle (k * np.pi / 2, 2 * np.pi / 3): within an ulp of exact
+    assert abs(exact_angle - angle) <= np.spacing(angle)
+    # axis-angle -> quaternion and matrix: integer, scaled and rounded unit axes
+    for a in (axis, 3.0 * axis, unit_axis, -unit_axis):
+        t = angle if a @ axis > 0 else -angle
+        batch = so3.axis_angle_to_quat(a[None], np.array([t]))[0]
+        for result in (so3.axis_angle_to_quat(a, t), batch):
+            np.testing.assert_array_equal(result, q)
+        np.testing.assert_array_equal(so3.axis_angle_to_matrix(a, t), m)
+    # rotation vector -> quaternion (the user's rounded axis * angle)
+    rotvec = unit_axis * angle
+    np.testing.assert_array_equal(so3.rotvec_to_quat(rotvec), q)
+    np.testing.assert_array_equal(so3.rotvec_to_quat(rotvec[None])[0], q)
+    # quaternion -> axis-angle, rotation vector: correctly rounded
+    if angle:
+        got_axis, got_angle = so3.quat_to_axis_angle(q)
+        assert got_angle == angle  # the float that converts back exactly
+        np.testing.assert_array_equal(got_axis, unit_axis)
+        exact_rotvec = [float(X.axis_angle(X.quat(q))[0][n] * X.axis_angle(X.quat(q))[1])
+                        for n in range(3)]
+        np.testing.assert_array_equal(so3.quat_to_rotvec(q), exact_rotvec)
+        np.testing.assert_array_equal(so3.rotvec_to_quat(so3.quat_to_rotvec(q)), q)
+        np.testing.assert_array_equal(so3.axis_angle_to_quat(got_axis, got_angle), q)
+    # matrices both ways, Euler angles both ways
+    np.testing.assert_array_equal(so3.matrix_to_quat(m.astype(float)), q)
+    np.testing.assert_array_equal(so3.quat_to_matrix(q), m)
+    for axes in ('sxyz', 'rzyx', 'szxz', 'ZYX', 'xyz', 'zyz'):
+        angles = cases.cube_euler(m, axes)
+        np.testing.assert_array_equal(so3.euler_to_quat(angles, axes), q)
+        np.testing.assert_array_equal(so3.euler_to_quat(angles[None], axes)[0], q)
+        back = so3.quat_to_euler(q, axes)
+        assert set(back.tolist()) <= {0.0, np.pi / 2, -np.pi / 2, np.pi}, (axes, back)
+        np.testing.assert_array_equal(so3.euler_to_quat(back, axes), q)
+
+
+def test_the_readme_example_is_the_permutation_matrix():
+    m = so3.axis_angle_to_matrix((1, 1, 1), 2.0943951023931953)
+    np.testing.assert_array_equal(m, [[0, 0, 1], [1, 0, 0], [0, 1, 0]])
+    np.testing.assert_array_equal(so3.axis_angle_to_quat((1, 1, 1), 2.0943951023931953),
+                                  [0.5, 0.5, 0.5, 0.5])
+
+
+def test_tetrahedral_and_cube_groups_are_the_exact_rotations():
+    exact = {tuple(cases.exact_quaternion(m)) for m in cases.cube_rotations()}
+    assert {tuple(q) for q in so3.rotation_group('O').tolist()} == exact
+    tetrahedral = {tuple(q) for q in so3.rotation_group('T').tolist()}
+    assert tetrahedral <= exact and len(tetrahedral) == 12
+    for q in so3.rotation_group('I'):  # icosahedral: correctly rounded through the matrix
+        back = so3.matrix_to_quat(so3.quat_to_matrix(q))
+        assert float(X.err_quat(back, X.quat(q))) <= 1.0

@@ -17,7 +17,8 @@ Exact half-angle values of the cube turns, for exact cube rotations from float a
 
 Owns the tables ``{half-angle: (cos, sin, sin^2)}`` of the floats ``k * np.pi / 2`` and
 ``k * np.pi / 3`` give when halved (the intended angles' exact values, rounded), their
-detection in arrays, and the half-angle cosine and sine that :mod:`.euler` uses.
+detection in arrays, the half-angle cosine and sine that :mod:`.euler` uses and the exact
+components of the cube group's quaternions (for results known to be in it).
 
 Imports: :mod:`._common`.
 """
@@ -114,3 +115,30 @@ def _array_half_cos_sin(angle):
     if mask is not None:
         cos[mask], sin[mask] = values[:, 0], values[:, 1]
     return cos, sin
+
+
+# The components of the canonical quaternions of the cube group: 0, 1/2, sqrt(1/2), 1.
+_CUBE_COMPONENTS = np.array([0.0, 0.5, math.sqrt(0.5), 1.0])
+
+
+def _snap_cube_components(q):
+    """
+    Rows (k, 4) of quaternions known to be cube-group elements, each component exact.
+
+    The callers compute them from exact half-angle values (a few roundings away), so the
+    nearest of ``0, +-1/2, +-sqrt(1/2), +-1`` is the exact component.
+    """
+    magnitude = np.abs(q)
+    nearest = np.abs(magnitude[..., None] - _CUBE_COMPONENTS).argmin(axis=-1)
+    return np.copysign(_CUBE_COMPONENTS[nearest], q)
+
+
+def _all_quarter_turns(angles):
+    """Mask (...) of angle triples (..., 3) that are all floats of multiples of pi/2."""
+    mask = np.ones(angles.shape[:-1], dtype=bool)
+    for n in range(3):
+        hits, _ = _cube_half_angles(angles[..., n], _QUARTER_TURNS)
+        if hits is None:
+            return None
+        mask &= hits
+    return mask if mask.any() else None

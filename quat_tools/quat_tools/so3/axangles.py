@@ -32,13 +32,16 @@ from ._common import (
     _canonicalize_unit, _check_finite, _float_moderate, _float_scale, _float_split_norm,
     _moderate_quat, _single_floats, _split_norm, _unit_quat, _where_text)
 from ._angles import _CUBE_TURNS, _cube_half_angles
-from .matrices import _float_matrix, matrix_to_quat, quat_to_matrix
+from .matrices import matrix_to_quat, quat_to_matrix
 
 
 _X_AXIS = (1.0, 0.0, 0.0)
 
 
 _ONES = np.ones(3)
+
+
+_ROOT_HALF = math.sqrt(0.5)
 
 
 def _axis_angle_from_unit(ops, vector, w):
@@ -92,9 +95,11 @@ def quat_to_axis_angle(q):
     if single is not None:
         unit = _canonical_unit_floats(single)
         axis, angle = _axis_angle_from_unit(_FLOAT_OPS, unit[:3], unit[3])
-        return np.array(axis), np.float64(angle)
+        return _cube_rows(np.array([unit]), np.array([axis]), _CUBE_AXIS_LENGTHS)[0], \
+            np.float64(angle)
     unit = _unit_quat(q, 'q')
-    return _axis_angle_from_unit(_ARRAY_OPS, unit[..., :3], unit[..., 3])
+    axis, angle = _axis_angle_from_unit(_ARRAY_OPS, unit[..., :3], unit[..., 3])
+    return _cube_rows(unit, axis, _CUBE_AXIS_LENGTHS), angle
 
 
 def _quat_from_unit_axis(axis, angle, norm=1.0):
@@ -133,9 +138,33 @@ def axis_angle_to_quat(axis, angle):
        (``q = cos(theta/2) + sin(theta/2) n``).
 
     """
-    axis_single = _single_floats(axis, 3)
-    if axis_single is not None and type(angle) in (float, int) and math.isfinite(angle):
-        return np.array(_canonical_floats(_axis_angle_floats(axis_single, angle)))
+    single = _single_axis_angle(axis, angle)
+    if single is not None:
+        values = _CUBE_TURNS.get(0.5 * single[1])
+        if values is not None and any(single[0]):
+            return _cube_turn_rows(np.array([single[0]]), np.array([values]))[0]
+        return np.array(_canonical_floats(_axis_angle_floats(*single)))
+    q = _axis_angle_array(axis, angle)
+    return _with_cube_turns(q, axis, angle)
+
+
+def _with_cube_turns(q, axis, angle):
+    """`q` (validated quaternions of `axis`, `angle`) with the cube turns' exact rows."""
+    lead = q.shape[:-1]
+    mask, values = _cube_half_angles(
+        np.broadcast_to(np.asarray(angle, dtype=np.float64), lead), _CUBE_TURNS)
+    if mask is not None:
+        rows = q.reshape(-1, 4)  # a view of the new array q
+        axis = np.broadcast_to(np.asarray(axis, dtype=np.float64), lead + (3,)).reshape(-1, 3)
+        flat = mask.reshape(-1)
+        nonzero = (axis[flat] != 0.0).any(axis=-1)  # a zero axis (zero angle) stays identity
+        flat[flat] = nonzero
+        rows[flat] = _cube_turn_rows(axis[flat], values[nonzero])
+    return q
+
+
+def _axis_angle_array(axis, angle):
+    """Return :func:`axis_angle_to_quat` of arrays (validates)."""
     axis = _as_array(axis, 'axis', (3,))
     angle = _as_array(angle, 'angle', ())
     norm2 = _array_sum_squares(axis)
@@ -244,21 +273,15 @@ def axis_angle_to_matrix(axis, angle):
     ``np.pi`` (< 0.3 eps).
 
     """
-    single = _single_axis_angle(axis, angle)
-    if single is not None:
-        values = _CUBE_TURNS.get(0.5 * single[1])
-        if values is None:
-            return _float_matrix(_axis_angle_floats(*single))
-        return quat_to_matrix(_cube_turn_rows(np.array([single[0]]), np.array([values]))[0])
-    q = axis_angle_to_quat(axis, angle)  # also validates
-    lead = q.shape[:-1]
-    mask, values = _cube_half_angles(
-        np.broadcast_to(np.asarray(angle, dtype=np.float64), lead), _CUBE_TURNS)
-    if mask is not None:
-        rows = q.reshape(-1, 4)  # a view of the new array q
-        axis = np.broadcast_to(np.asarray(axis, dtype=np.float64), lead + (3,))
-        rows[mask.reshape(-1)] = _cube_turn_rows(axis.reshape(-1, 3)[mask.reshape(-1)], values)
-    return quat_to_matrix(q)
+    return quat_to_matrix(axis_angle_to_quat(axis, angle))
+
+
+def _exact_cube_axes(axis):
+    """Axes (k, 3) with the cube's axis directions (equal non-zero magnitudes) as signs."""
+    magnitude = np.abs(axis)
+    top = magnitude.max(axis=-1, keepdims=True)
+    cube = ((magnitude == top) | (magnitude == 0.0)).all(axis=-1) & (top[:, 0] > 0.0)
+    return np.where(cube[:, None], np.sign(axis), axis)
 
 
 def _cube_turn_rows(axis, values):
@@ -266,9 +289,12 @@ def _cube_turn_rows(axis, values):
     Canonical quaternions (k, 4) of axes (k, 3) and exact half-angle ``cos, sin, sin^2``.
 
     ``[axis sqrt(sin^2 / |axis|^2) sign(sin), cos]``: correctly rounded for the cube turns
-    (e.g. ``sqrt(0.5 / 1)``, ``sqrt(0.75 / 3)``).  A zero or extreme axis keeps the
-    general formula.
+    (e.g. ``sqrt(0.5 / 1)``, ``sqrt(0.75 / 3)``).  An axis along one of the cube's axes
+    (its non-zero components equal in magnitude, e.g. a rounded ``(1, 1, 1) / sqrt(3)``) is
+    taken as its exact direction, the signs of its components.  A zero or extreme axis
+    keeps the general formula.
     """
+    axis = _exact_cube_axes(axis)
     norm2 = _array_sum_squares(axis)
     safe = (norm2 >= _SAFE_NORM2_MIN) & (norm2 <= _SAFE_NORM2_MAX)
     norm2 = np.where(safe, norm2, 1.0)
@@ -303,12 +329,54 @@ def quat_to_rotvec(q):
     if single is not None:
         x, y, z, w = _float_moderate(single)
         sign = _canonical_sign(_FLOAT_OPS, single)
-        return np.array(_float_scale([x, y, z], _rotvec_factor(_FLOAT_OPS, x, y, z, w, sign)))
+        rotvec = np.array(_float_scale([x, y, z], _rotvec_factor(_FLOAT_OPS, x, y, z, w, sign)))
+        return _cube_rows(np.array([single]), rotvec[None], _CUBE_ROTVEC_LENGTHS)[0]
     q = _moderate_quat(q, 'q')
     x, y, z, w = (q[..., n] for n in range(4))
     with np.errstate(invalid='ignore', divide='ignore'):  # v = 0: factor 0 below
         factor = _rotvec_factor(_ARRAY_OPS, x, y, z, w, _canonical_sign(_ARRAY_OPS, q))
-    return q[..., :3] * np.where(np.isfinite(factor), factor, 0.0)[..., None]
+    return _cube_rows(q, q[..., :3] * np.where(np.isfinite(factor), factor, 0.0)[..., None],
+                      _CUBE_ROTVEC_LENGTHS)
+
+
+# The correctly rounded lengths along the unit axis directions (k non-zero components) of
+# the rotation vectors of the cube group: {(k, |w| of the unit quaternion): length}
+_CUBE_ROTVEC_LENGTHS = {(1, math.sqrt(0.5)): 1.5707963267948966, (1, 0.0): 3.141592653589793,
+                        (2, 0.0): 2.221441469079183, (3, 0.5): 1.2091995761561452}
+
+
+# ... and the components of their unit axes, correctly rounded (1, sqrt(1/2), sqrt(1/3))
+_CUBE_AXIS_LENGTHS = {(1, math.sqrt(0.5)): 1.0, (1, 0.0): 1.0, (2, 0.0): 0.7071067811865476,
+                      (3, 0.5): 0.5773502691896257}
+
+
+def _cube_rows(q, rotvec, table):
+    """
+    `rotvec` (axes or rotation vectors of quaternions `q`) with the cube rotations' exact rows.
+
+    Rows of the unit cube rotations become ``sign(v) * length``, the length from `table`
+    by the number of non-zero components of ``v`` and ``|w|``.
+    """
+    w = np.abs(q[..., 3])
+    candidates = (w == 0.0) | (w == 0.5) | (w == _ROOT_HALF)  # |w| of a unit cube rotation
+    if not candidates.any():
+        return rotvec
+    v, scale = q[candidates][..., :3], np.abs(q[candidates]).max(axis=-1)
+    magnitude = np.abs(v)
+    top = magnitude.max(axis=-1)
+    count = (magnitude > 0.0).sum(axis=-1)
+    # exact cube rotations: equal non-zero magnitudes of v, and the unit quaternion's w
+    unit_w = np.where(scale == top, w[candidates], 0.0)  # only unit quaternions (top = max)
+    lengths = np.array([table.get((int(k), float(ww)), 0.0)
+                        for k, ww in zip(count.tolist(), unit_w.tolist())])
+    exact = ((magnitude == top[:, None]) | (magnitude == 0.0)).all(axis=-1) & (lengths > 0.0)
+    exact &= np.abs(top * top * count + w[candidates] ** 2 - 1.0) <= 4e-16
+    if exact.any():
+        sign = _canonical_sign(_ARRAY_OPS, q[candidates][exact])[..., None]
+        rows = rotvec[candidates]
+        rows[exact] = np.sign(v[exact]) * sign * lengths[exact][:, None]
+        rotvec[candidates] = rows
+    return rotvec
 
 
 def _rotvec_factor(ops, x, y, z, w, sign):
@@ -355,11 +423,12 @@ def rotvec_to_quat(rotvec):
         unit, angle = _float_split_norm(single)
         if math.isfinite(angle):
             factor, w = _axis_factor_and_w(_FLOAT_OPS, angle)
-            return np.array(_canonical_floats(_float_scale(unit, factor) + [w]))
+            q = np.array(_canonical_floats(_float_scale(unit, factor) + [w]))
+            return _rotvec_cube_turns(q[None], np.array([single]))[0]
     v = _as_array(rotvec, 'rotvec', (3,))
     q = _blockwise(_rotvec_block, v, (4,))
     if q is not None:
-        return q
+        return _rotvec_cube_turns(q, v)
     # Rare: extreme magnitudes or non-finite values (validated here).
     _check_finite(v, 'rotvec')
     axis, angle = _split_norm(v)
@@ -368,6 +437,36 @@ def rotvec_to_quat(rotvec):
             f'Expected `rotvec` to have a finite norm, got an overflowing norm'
             f'{_where_text(~np.isfinite(angle))}.')
     return _quat_from_unit_axis(axis, angle)
+
+
+# Rotation vectors along a cube axis whose length is within this many ulps of a cube turn
+# (a user's ``(1, 1, 1) / sqrt(3) * 2 pi / 3`` has a rounded length) are taken as that turn.
+_CUBE_LENGTH_ULPS = 4
+
+
+_CUBE_ANGLES = np.array(sorted(2.0 * k for k in _CUBE_TURNS if k > 0.0))
+
+
+def _rotvec_cube_turns(q, v):
+    """`q` (quaternions of rotation vectors `v`) with the exact rows of the cube turns."""
+    flat, rows = v.reshape(-1, 3), q.reshape(-1, 4)
+    magnitude = np.abs(flat)
+    top = magnitude.max(axis=-1)
+    cube = ((magnitude == top[:, None]) | (magnitude == 0.0)).all(axis=-1) & (top > 0.0)
+    if not cube.any():
+        return q
+    count = (magnitude[cube] > 0.0).sum(axis=-1)
+    length = top[cube] * np.sqrt(count)
+    index = np.clip(np.searchsorted(_CUBE_ANGLES, length), 1, len(_CUBE_ANGLES) - 1)
+    nearest = np.where(np.abs(_CUBE_ANGLES[index - 1] - length)
+                       < np.abs(_CUBE_ANGLES[index] - length), index - 1, index)
+    angle = _CUBE_ANGLES[nearest]
+    hit = np.abs(angle - length) <= _CUBE_LENGTH_ULPS * np.spacing(angle)
+    if hit.any():
+        which = np.flatnonzero(cube)[hit]
+        values = np.array([_CUBE_TURNS[0.5 * a] for a in angle[hit].tolist()])
+        rows[which] = _cube_turn_rows(flat[which], values)
+    return q
 
 
 def _safe_or_zero(v, norm2):

@@ -32,7 +32,9 @@ from ._common import (
     _ARRAY_OPS, _FLOAT_OPS, _array_columns, _as_array, _blockwise, _canonical_floats,
     _canonicalize_unit, _check_finite, _float_moderate, _moderate_quat, _single_floats,
     _stack_last)
-from ._angles import _array_half_cos_sin, _float_half_cos_sin
+from ._angles import (
+    _QUARTER_TURNS, _all_quarter_turns, _array_half_cos_sin, _float_half_cos_sin,
+    _snap_cube_components)
 
 
 # Middle Euler angle this close to its singular values counts as gimbal lock
@@ -181,7 +183,10 @@ def euler_to_quat(angles, axes='sxyz'):
     single = _single_floats(angles, 3, allow_zero=True)
     if single is not None:
         q = _euler_quat_components(_FLOAT_OPS, *(single[n] for n in order), i, j, m, eps, proper)
-        return np.array(_canonical_floats(q))
+        q = np.array(_canonical_floats(q))
+        if all(0.5 * t in _QUARTER_TURNS for t in single):  # a cube rotation: exact
+            q = _canonicalize_unit(_snap_cube_components(q)) + 0.0
+        return q
     a = _as_array(angles, 'angles', (3,))
     _check_finite(a, 'angles')
 
@@ -189,7 +194,11 @@ def euler_to_quat(angles, axes='sxyz'):
         columns = _array_columns(block)
         q = _euler_quat_components(
             _ARRAY_OPS, *(columns[n] for n in order), i, j, m, eps, proper)
-        return _canonicalize_unit(_stack_last(q, (len(block),)))
+        q = _canonicalize_unit(_stack_last(q, (len(block),)))
+        cube = _all_quarter_turns(block)
+        if cube is not None:  # cube rotations: exact components
+            q[cube] = _canonicalize_unit(_snap_cube_components(q[cube])) + 0.0
+        return q
 
     return _blockwise(kernel, a, (4,))
 
