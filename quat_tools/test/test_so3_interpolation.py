@@ -185,3 +185,33 @@ def test_average_row_blocks_match_scipy(n):
     qs[-1] *= 1e-170  # an extreme norm: the validating, scale-invariant path
     assert_same_rotation(so3.average(qs)[None], ref, atol=1e-12)
     assert_same_rotation(so3.average(qs, weights)[None], ref_weighted, atol=1e-12)
+
+
+def test_power_exact_and_scipy():
+    import exact as X
+    from so3_cases import hard_quats, random_quats
+    q = np.concatenate([random_quats(200, seed=60), hard_quats()])
+    for t in (0.5, -0.3, 2.0, 3.7, -2.0, 1e-9):
+        ours = so3.power(q, t)
+        for row, res in zip(q[::7], ours[::7]):
+            axis, angle = X.axis_angle(X.quat(row))
+            exact = X.from_axis_angle(axis, angle * X._m(t))
+            assert float(X.err_quat(res, exact)) <= 4.0, (row, t)
+        assert so3.distance(ours, (Rotation.from_quat(q) ** t).as_quat()).max() <= 1e-14
+    np.testing.assert_array_equal(so3.power(q, 0.0), np.tile([0, 0, 0, 1.0], (len(q), 1)))
+    np.testing.assert_array_equal(so3.power(q, 1), so3.normalize(q))
+    np.testing.assert_array_equal(so3.power(q, -1), so3.inverse(q))
+    t = np.linspace(-1, 1, len(q))
+    np.testing.assert_allclose(so3.distance(so3.power(q, t), [0, 0, 0, 1.0]),
+                               np.abs(t) * so3.distance(q, [0, 0, 0, 1.0]), atol=1e-14)
+    # the cube rotations to integer powers (angles up to 2 pi) stay exact
+    for g in so3.rotation_group('O'):
+        for n in (2, -2, -1):
+            exact = so3.multiply(g, g) if abs(n) == 2 else g
+            exact = exact if n > 0 else so3.inverse(exact)
+            assert set(np.abs(exact).tolist()) <= {0.0, 0.5, 1.0, math.sqrt(0.5)}
+            np.testing.assert_array_equal(so3.power(g, n), exact)
+    with pytest.raises(ValueError, match='`t`'):
+        so3.power(q, np.nan)
+    with pytest.raises(ValueError, match='`q`'):
+        so3.power([0, 0, 0, 0.0], 2.0)

@@ -144,3 +144,21 @@ def test_nearest_many_candidates_extreme_and_bad_rows():
     candidates[20000] = (0.0, np.nan, 0.0, 1.0)
     with pytest.raises(ValueError, match=r'`candidates`.*finite.*\(20000, 1\)'):
         so3.nearest(query, candidates)
+
+
+def test_approx_equal_as_scipy():
+    p = random_quats(500, seed=70)
+    angle = 10.0 ** np.random.default_rng(71).uniform(-12, -6, 500)
+    delta = Rotation.from_rotvec(np.tile([0.0, 0, 1], (500, 1)) * angle[:, None])
+    q = (Rotation.from_quat(p) * delta).as_quat() * -3.0
+    ours = so3.approx_equal(p, q)
+    np.testing.assert_array_equal(ours, angle < 1e-8)
+    np.testing.assert_array_equal(ours, Rotation.from_quat(p).approx_equal(Rotation.from_quat(q)))
+    np.testing.assert_array_equal(so3.approx_equal(p, q, atol=1e-7), angle < 1e-7)
+    assert so3.approx_equal(p[0], -p[0]) is True
+    assert so3.approx_equal(p[0], p[1]) is False
+    assert so3.approx_equal(p[0], p[1], atol=4.0) is True
+    with pytest.raises(ValueError, match='`atol`'):
+        so3.approx_equal(p[0], p[1], atol=-1.0)
+    with pytest.raises(ValueError, match='`q1`'):
+        so3.approx_equal([0, 0, 0, 0.0], p[1])

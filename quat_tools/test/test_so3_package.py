@@ -37,7 +37,8 @@ PUBLIC_NAMES = {
     'interpolate', 'average', 'nearest',
     # issue 16
     'align_vectors', 'alignment_is_unique', 'AlignmentWarning', 'RotationSpline',
-    'rotation_group', 'reduce'}
+    'rotation_group', 'reduce', 'quat_to_mrp', 'mrp_to_quat', 'quat_to_davenport',
+    'davenport_to_quat', 'power', 'approx_equal'}
 
 
 def parsed(module):

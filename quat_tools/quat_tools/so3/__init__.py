@@ -78,9 +78,11 @@ from .axangles import (
     quat_to_rotvec, rotvec_to_quat)
 from .euler import EULER_AXES, euler_to_quat, quat_to_euler
 from .groups import rotation_group, reduce
-from .metrics import distance, matrix_distance, nearest
+from .metrics import distance, matrix_distance, nearest, approx_equal
+from .mrp import quat_to_mrp, mrp_to_quat
+from .davenport import quat_to_davenport, davenport_to_quat
 from .sampling import sample_uniform, sample_super_fibonacci, sample_near
-from .interpolation import slerp, interpolate, average
+from .interpolation import slerp, interpolate, average, power
 from .alignment import AlignmentWarning, align_vectors, alignment_is_unique
 from .splines import RotationSpline
 
@@ -94,5 +96,6 @@ __all__ = [
     'sample_uniform', 'sample_super_fibonacci', 'sample_near',
     'slerp', 'interpolate', 'average', 'nearest',
     'align_vectors', 'alignment_is_unique', 'AlignmentWarning', 'RotationSpline',
-    'rotation_group', 'reduce',
+    'rotation_group', 'reduce', 'quat_to_mrp', 'mrp_to_quat', 'quat_to_davenport',
+    'davenport_to_quat', 'power', 'approx_equal',
 ]

@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Interpolation and averaging of rotations: slerp, interpolate, average.
+Interpolation and averaging of rotations: slerp, interpolate, average, power (``q^t``).
 
 Convention: interpolation follows the shortest geodesic (``q`` vs ``-q`` chosen for an angle
 <= pi); the average is Markley's eigenvector one, insensitive to the signs of the inputs.
@@ -26,11 +26,12 @@ import math
 import numpy as np
 
 from ._common import (
-    _BLOCK_ROWS, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _as_angle_array, _as_array, _broadcast_lead,
-    _check_finite, _shape_mismatch, _single_floats, _unit_quat)
+    _BLOCK_ROWS, _IDENTITY, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _as_angle_array, _as_array,
+    _broadcast_lead, _canonicalize_unit, _check_finite, _shape_mismatch, _single_floats,
+    _unit_quat)
 from ._angles import _array_half_cos_sin, _float_half_cos_sin
 from .quaternions import conjugate, multiply
-from .axangles import quat_to_axis_angle
+from .axangles import axis_angle_to_quat, quat_to_axis_angle
 from .metrics import distance
 
 
@@ -218,3 +219,52 @@ def _outer_sum(q, w):
             return None
         m += (block.T * (1.0 / norm2 if w is None else w[rows] / norm2)) @ block
     return m
+
+
+def power(q, t):
+    """
+    Return the rotations ``q^t``: the same axis, the angle times `t` (scipy's ``r ** t``).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions (normalized first).
+    t : float or array_like, shape (...)
+        Finite exponents; leading dimensions broadcast with those of `q`.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Canonical ``rotvec_to_quat(t * quat_to_rotvec(q))``: the rotation angle in
+        ``[0, pi]`` of the canonical ``q`` times `t` about its axis (so a 180 degree
+        rotation keeps the axis whose first non-zero component is positive).  ``t = 0``
+        gives the identity, ``t = 1`` the canonical ``q`` and ``t = -1`` its inverse,
+        exactly; the cube rotations to the integer powers with ``|theta t| <= 2 pi`` are exact.
+
+    Raises
+    ------
+    ValueError
+        Invalid quaternions, non-finite `t`, shapes that do not broadcast.
+
+    References
+    ----------
+    .. [1] M. T. Mason, "Mechanics of Manipulation", Lecture 8: Quaternions
+       (``q = cos(theta/2) + sin(theta/2) n``).
+
+    """
+    unit = _unit_quat(q, 'q')
+    exponent = _as_array(t, 't', ())
+    _check_finite(exponent, 't')
+    _broadcast_lead(('q', unit, 1), ('t', exponent, 0))
+    axis, angle = quat_to_axis_angle(unit)
+    result = axis_angle_to_quat(axis, angle * exponent)
+    lead = result.shape[:-1]
+    exponent = np.broadcast_to(exponent, lead)
+    unit = np.broadcast_to(unit, lead + (4,))
+    for value, rows in ((0.0, np.array(_IDENTITY)), (1.0, unit),
+                        (-1.0, unit * np.array([-1.0, -1.0, -1.0, 1.0]))):
+        hit = exponent == value
+        if hit.any():
+            result[hit] = np.broadcast_to(rows, lead + (4,))[hit]
+    _canonicalize_unit(result)
+    return result + 0.0

@@ -256,3 +256,35 @@ def _block_distances(matrix, rows):
     if not (norm2.min() >= _MODERATE_NORM2[0] and norm2.max() <= _MODERATE_NORM2[1]):  # NaN too
         return None
     return _geodesic_distance_of_product(_ARRAY_OPS, *(matrix @ rows.T))
+
+
+def approx_equal(q1, q2, atol=None):
+    """
+    Return True where two rotations are within `atol` of each other (scipy's approx_equal).
+
+    Parameters
+    ----------
+    q1, q2 : array_like, shape (..., 4)
+        Quaternions (any non-zero norm); leading dimensions broadcast.  ``q`` and ``-q``
+        are the same rotation.
+    atol : float, optional
+        Largest distance in radians counted as equal (strictly below it, as scipy);
+        default 1e-8.
+
+    Returns
+    -------
+    bool or ndarray of bool, shape (...)
+        ``distance(q1, q2) < atol``.
+
+    Raises
+    ------
+    ValueError
+        Invalid quaternions or shapes (as :func:`distance`), a negative or NaN `atol`.
+
+    """
+    if atol is None:
+        atol = 1e-8
+    elif not (isinstance(atol, (int, float, np.floating, np.integer)) and atol >= 0.0):
+        raise ValueError(f'Expected `atol` to be a number >= 0, got {atol!r}.')
+    result = distance(q1, q2) < atol
+    return bool(result) if np.ndim(result) == 0 else result

@@ -1,0 +1,196 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Davenport angles: three rotations about any unit axes whose neighbours are orthogonal.
+
+Convention (scipy's ``from_davenport`` / ``as_davenport``): axes ``n1, n2, n3`` with
+``n1 . n2 = n2 . n3 = 0``; extrinsic angles ``(t1, t2, t3)`` give ``e3(t3) e2(t2) e1(t1)``
+(about the fixed axes, ``n1`` first), intrinsic ones ``e1(t1) e2(t2) e3(t3)`` (about the
+moving axes); Euler angles are the case of coordinate axes.  Angles in ``(-pi, pi]``; at
+gimbal lock the third angle is 0.
+
+Imports: :mod:`._common`, :mod:`._angles`, :mod:`.quaternions`.
+"""
+
+import math
+
+import numpy as np
+
+from ._common import (
+    _as_array, _check_finite, _moderate_quat, _split_norm, _stack_last, _unit_quat)
+from ._angles import _array_half_cos_sin
+from .quaternions import _hamilton
+
+
+# Middle angle this close to its singular values counts as gimbal lock (as scipy and euler).
+_GIMBAL_LOCK_EPS = 1e-7
+
+
+# Largest |n_i . n_i+1| of unit axes accepted as orthogonal (scipy's threshold).
+_ORTHOGONAL_TOLERANCE = 1e-7
+
+
+def _parse(axes, order):
+    """``(n1, n2, n3, extrinsic)``: unit axes (3,) and the order's flag, validated."""
+    if order not in ('extrinsic', 'intrinsic', 'e', 'i'):
+        raise ValueError(f"Expected `order` to be 'extrinsic' or 'intrinsic', got {order!r}.")
+    a = _as_array(axes, 'axes', (3,))
+    if a.shape != (3, 3):
+        raise ValueError(f'Expected `axes` to have shape (3, 3) (three axes), got {a.shape}.')
+    _check_finite(a, 'axes')
+    unit, norm = _split_norm(a)
+    if not (norm > 0.0).all():
+        raise ValueError(f'Expected `axes` to be non-zero, got a zero axis at index '
+                         f'{int(np.argmin(norm))}.')
+    for k in (0, 1):
+        dot = float(unit[k] @ unit[k + 1])
+        if abs(dot) > _ORTHOGONAL_TOLERANCE:
+            raise ValueError(f'Expected `axes[{k}]` and `axes[{k + 1}]` to be orthogonal, got '
+                             f'a cosine of {dot:.3g} between them.')
+    return unit[0], unit[1], unit[2], order[0] == 'e'
+
+
+def _turn(axis, angle):
+    """Quaternion components (4, ...) of rotations by `angle` (...) about the unit `axis`."""
+    cos, sin = _array_half_cos_sin(angle)
+    return [sin * axis[0], sin * axis[1], sin * axis[2], cos]
+
+
+def davenport_to_quat(angles, axes, order='extrinsic'):
+    """
+    Return the quaternions of Davenport angles.
+
+    Parameters
+    ----------
+    angles : array_like, shape (..., 3)
+        Angles ``(t1, t2, t3)`` in radians about ``axes[0], axes[1], axes[2]``.
+    axes : array_like, shape (3, 3)
+        Three non-zero axes (normalized first), ``axes[0] . axes[1] = axes[1] . axes[2]
+        = 0`` (within 1e-7); ``axes[0]`` and ``axes[2]`` at any angle.
+    order : {'extrinsic', 'intrinsic'}, optional
+        Extrinsic: ``e3(t3) e2(t2) e1(t1)`` (fixed axes); intrinsic: ``e1(t1) e2(t2)
+        e3(t3)`` (moving axes).  ``'e'`` and ``'i'`` are accepted too.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Canonical unit quaternions; angles that are the floats of multiples of pi/2 are
+        taken as those multiples (exact cube rotations about coordinate axes).
+
+    Raises
+    ------
+    ValueError
+        Bad shapes, non-finite values, zero or non-orthogonal neighbouring axes, an
+        unknown `order`.
+
+    References
+    ----------
+    .. [1] P. B. Davenport, "Rotations about nonorthogonal axes", AIAA Journal 11(6),
+       1973, pp. 853-857.
+
+    """
+    n1, n2, n3, extrinsic = _parse(axes, order)
+    a = _as_array(angles, 'angles', (3,))
+    _check_finite(a, 'angles')
+    flat = a.reshape(-1, 3)
+    turns = [_turn(n, flat[:, k]) for k, n in enumerate((n1, n2, n3))]
+    if extrinsic:
+        turns.reverse()
+    q = _hamilton(_hamilton(turns[0], turns[1]), turns[2])
+    return _unit_quat(_stack_last(q, (len(flat),)), 'q').reshape(a.shape[:-1] + (4,))
+
+
+def _wrap(angle):
+    """Angles in (-3 pi, 3 pi) mapped to (-pi, pi]."""
+    angle = np.where(angle > math.pi, angle - 2.0 * math.pi, angle)
+    return np.where(angle <= -math.pi, angle + 2.0 * math.pi, angle)
+
+
+def quat_to_davenport(q, axes, order='extrinsic', return_gimbal_lock=False):
+    """
+    Return the Davenport angles of quaternions.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions (any non-zero norm; only ratios of the components are used).
+    axes, order
+        As in :func:`davenport_to_quat`.
+    return_gimbal_lock : bool, optional
+        Also return where gimbal lock was detected.
+
+    Returns
+    -------
+    angles : ndarray, shape (..., 3)
+        ``(t1, t2, t3)`` reproducing the rotation; first and third in ``(-pi, pi]``,
+        the middle one in ``[-lam, pi - lam]`` (``lam`` the angle from ``n1`` to ``n3``
+        about ``n2``, in ``[0, pi]``; ``lam = pi / 2`` for Tait-Bryan axes, 0 for proper
+        Euler ones), negated when that angle is negative.
+    gimbal_lock : ndarray of bool, shape (...)
+        Only with `return_gimbal_lock`: where the middle angle is within 1e-7 of a
+        singular value; the first and third axes then coincide and the third angle is 0.
+
+    Notes
+    -----
+    ``n3 = R(n2, -lam) n1``, so ``e2(lam) q`` is a proper Euler sequence about
+    ``n1, n2, n1`` in the frame ``(n1, n2, n1 x n2)``, solved directly from its
+    components ``a = w, b = v . n1, c = v . n2, d = v . (n1 x n2)`` [2]_:
+    ``t2 + lam = 2 atan2(hypot(c, d), hypot(a, b))``, ``t1, t3 = atan2(b, a) -+
+    atan2(d, c)`` (extrinsic; intrinsic is the extrinsic sequence of the reversed axes).
+
+    References
+    ----------
+    .. [1] P. B. Davenport, "Rotations about nonorthogonal axes", 1973.
+    .. [2] E. Bernardes and S. Viollet, "Quaternion to Euler angles conversion: A
+       direct, general and computationally efficient method", PLoS ONE 17(11), 2022.
+
+    """
+    n1, n2, n3, extrinsic = _parse(axes, order)
+    if not extrinsic:
+        n1, n3 = n3, n1
+    q = _moderate_quat(q, 'q')
+    cross = np.cross(n1, n2)
+    lam = math.atan2(float(n3 @ cross), float(n3 @ n1))
+    flipped = lam < 0.0
+    if flipped:  # about -n2 instead: the same problem with lam >= 0, middle angle negated
+        n2, cross, lam = -n2, -cross, -lam
+    half = 0.5 * lam
+    turned = _hamilton([math.sin(half) * n2[0], math.sin(half) * n2[1],
+                        math.sin(half) * n2[2], math.cos(half)], np.moveaxis(q, -1, 0))
+    v = np.stack(turned[:3], axis=-1)
+    a, b, c, d = turned[3], v @ n1, v @ n2, v @ cross
+    half_sum, half_diff = np.arctan2(b, a), np.arctan2(d, c)
+    middle = 2.0 * np.arctan2(np.hypot(c, d), np.hypot(a, b))
+    lock_zero = middle <= _GIMBAL_LOCK_EPS
+    lock_pi = middle >= math.pi - _GIMBAL_LOCK_EPS
+    lock = lock_zero | lock_pi
+    first, third = half_sum - half_diff, half_sum + half_diff
+    # at gimbal lock only the sum (middle ~ 0) or the difference (~ pi) is defined: the
+    # returned third angle is 0 (the last one of the sequence for extrinsic axes, the
+    # first of the reversed ones for intrinsic)
+    if extrinsic:
+        first = np.where(lock_zero, 2.0 * half_sum, np.where(lock_pi, -2.0 * half_diff, first))
+        third = np.where(lock, 0.0, third)
+    else:
+        third = np.where(lock_zero, 2.0 * half_sum, np.where(lock_pi, 2.0 * half_diff, third))
+        first = np.where(lock, 0.0, first)
+    middle = middle - lam
+    if flipped:
+        middle = -middle
+    angles = [_wrap(first), middle, _wrap(third)]
+    if not extrinsic:
+        angles.reverse()
+    angles = _stack_last(angles, np.shape(a))
+    return (angles, lock) if return_gimbal_lock else angles

@@ -1,0 +1,101 @@
+# Copyright 2026 The quat_tools Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Modified Rodrigues parameters (MRP), to and from quaternions.
+
+Convention (scipy's ``as_mrp`` / ``from_mrp``): ``p = v / (1 + w)`` of the canonical unit
+quaternion ``[v, w]``, ``w >= 0``, so ``p = tan(theta / 4) n`` with ``|p| <= 1`` (the shadow
+set ``-p / |p|^2`` of the same rotation is never returned); any finite ``p`` is accepted.
+
+Imports: :mod:`._common`.
+"""
+
+import numpy as np
+
+from ._common import (
+    _as_array, _blockwise, _canonicalize_unit, _check_finite, _split_norm, _unit_quat,
+    _where_text)
+
+
+def quat_to_mrp(q):
+    """
+    Return the modified Rodrigues parameters of quaternions.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternions ``[x, y, z, w]`` (normalized first).
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        ``p = v / (1 + w)`` of the canonical unit quaternion: ``tan(theta / 4) n`` with
+        ``theta`` in ``[0, pi]``, so ``|p| <= 1`` (``|p| = 1`` for 180 degrees).
+
+    References
+    ----------
+    .. [1] M. D. Shuster, "A survey of attitude representations", J. Astronautical
+       Sciences 41(4), 1993, pp. 439-517.
+
+    """
+    unit = _unit_quat(q, 'q')
+    return unit[..., :3] / (1.0 + unit[..., 3:])
+
+
+def _mrp_block(p):
+    """Quaternions (n, 4) of MRP (n, 3) whose squared norms do not overflow."""
+    p2 = np.einsum('ij,ij->i', p, p)
+    q = np.empty((len(p), 4))
+    scale = 2.0 / (1.0 + p2)
+    q[:, :3] = p * scale[:, None]
+    q[:, 3] = (1.0 - p2) / (1.0 + p2)
+    return _canonicalize_unit(_unit_quat(q, 'q'))
+
+
+def mrp_to_quat(p):
+    """
+    Return the quaternions of modified Rodrigues parameters.
+
+    Parameters
+    ----------
+    p : array_like, shape (..., 3)
+        Finite MRP ``tan(theta / 4) n``, any length (``|p| > 1`` is the shadow set of
+        a rotation by less than 180 degrees the other way).
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Canonical unit quaternions ``[2 p, 1 - |p|^2] / (1 + |p|^2)``.
+
+    Raises
+    ------
+    ValueError
+        Wrong shape or non-finite values.
+
+    References
+    ----------
+    .. [1] M. D. Shuster, "A survey of attitude representations", 1993.
+
+    """
+    a = _as_array(p, 'p', (3,))
+    _check_finite(a, 'p')
+    large = np.abs(a).max(axis=-1, initial=0.0) > 1e150
+    if large.any():  # huge MRP: the shadow set -p / |p|^2, computed without overflow
+        unit, norm = _split_norm(a[large])
+        a = a.copy()
+        a[large] = -unit / norm[..., None]
+        if not (norm > 0.0).all():
+            raise ValueError(f'Expected `p` to be finite{_where_text(large)}.')
+    return _blockwise(_mrp_block, a, (4,))
