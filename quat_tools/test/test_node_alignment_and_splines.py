@@ -314,7 +314,7 @@ GROUPS = ['C1', 'C2', 'C4', 'D1', 'D6', 'T', 'O', 'I']
 
 
 def symmetric_angle(a, b, group):
-    """min over g of the angle of a^-1 (b g), brute force over scipy's group."""
+    """Return the smallest angle of a^-1 (b g) over g in the group, brute force with scipy."""
     elements = Rotation.create_group(group, axis='Z')
     return (Rotation.from_quat(a).inv() * Rotation.from_quat(b) * elements).magnitude().min()
 
