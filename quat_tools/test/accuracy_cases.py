@@ -27,7 +27,7 @@ import itertools
 import math
 
 import numpy as np
-from scipy.spatial.transform import Rotation, Slerp
+from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 import transforms3d.axangles as t3a
 import transforms3d.euler as t3e
 import transforms3d.quaternions as t3q
@@ -316,7 +316,117 @@ def operations(rng, n, so3=so3):
             q[:6], (1e-9, 1e-4, 0.3, 2.0, math.pi, 10.0)))], _near_exact, _err_path,
            lambda c: so3.sample_near(c[0], c[1], 8, rng=c[2]), None),
     ]
-    return ops
+    return ops + _issue16_operations(rng, n, q, so3)
+
+
+def _alignment_cases(rng, n):
+    """Vector sets (a, b, weights): 1 to 30 pairs, noise 0 to 0.1, lengths 0.5 to 2."""
+    out = []
+    for i in range(max(n // 8, 6)):
+        count = (1, 2, 3, 5, 10, 30)[i % 6]
+        b = rng.standard_normal((count, 3))
+        b *= rng.uniform(0.5, 2.0, (count, 1)) / np.linalg.norm(b, axis=1, keepdims=True)
+        a = Rotation.random(random_state=int(rng.integers(1 << 30))).apply(b)
+        a += (0.0, 1e-6, 1e-3, 0.1)[i % 4] * rng.standard_normal((count, 3))
+        out.append((a, b, rng.uniform(0.2, 2.0, count)))
+    return out
+
+
+def _spline_cases(rng, n):
+    """Two-keyframe splines (the exact answer is the slerp path) at random times."""
+    qs = quat_inputs(rng, max(n // 4, 8))
+    times = np.sort(rng.uniform(-5.0, 5.0, (len(qs) // 2, 2)), axis=1)
+    return [(tm, qs[2 * i:2 * i + 2], rng.uniform(tm[0], tm[1]) if i % 4 else tm[i % 8 // 4])
+            for i, tm in enumerate(times)]
+
+
+DAVENPORT_AXES = (np.eye(3), np.eye(3)[[2, 0, 2]], np.array([[1, 0, 0], [0, 1, 0], [1, 0, 1.0]]),
+                  np.array([[0, 0, 2.0], [3, 0, 0], [0, 1, -3]]))
+
+
+def _unit_rows(m):
+    return m / np.linalg.norm(m, axis=1, keepdims=True)
+
+
+def _mrp_error(ours, exact):
+    """Error of MRP up to the shadow set at 180 degrees (|p| = 1: p and -p)."""
+    plus = X.err_values(ours, exact)
+    if abs(sum(c * c for c in exact) - 1) > 1e-30:
+        return plus
+    return min(plus, X.err_values([-c for c in ours], exact))
+
+
+def _group_error(ours, exact):
+    """Largest error of a returned group element against the nearest exact one."""
+    return max(min(X.err_quat(row, e) for e in exact) for row in ours)
+
+
+def _davenport_case_error(ours, exact):
+    """Backward error: the exact rotation of the returned angles against the input."""
+    q, axes, extrinsic = exact
+    rotation = X.davenport(ours, axes, extrinsic)
+    return min(max(abs(a - b) for a, b in zip(rotation, q)),
+               max(abs(a + b) for a, b in zip(rotation, q))) / X.EPS
+
+
+def _scipy_power(c):
+    if so3.normalize(c[0])[3] == 0.0:  # 180 degrees: scipy keeps the input's axis sign
+        return None
+    return (Rotation.from_quat(c[0]) ** c[1]).as_quat()
+
+
+def _issue16_operations(rng, n, q, so3):
+    """Return the operations of issue 16 (alignment, spline, groups, MRP, Davenport, power)."""
+    E = X.err_quat
+    R_ = Rotation
+    align = _alignment_cases(rng, n)
+    splines = _spline_cases(rng, n)
+    groups = ['C1', 'C2', 'C3', 'C4', 'C5', 'C6', 'C8', 'D2', 'D3', 'D4', 'D6', 'T', 'O', 'I']
+    reduce_cases = [(r, ('C4', 'D3', 'T', 'O')[i % 4]) for i, r in enumerate(q[: n // 8 + 4])]
+    mrp = rng.standard_normal((len(q), 3)) * 10.0 ** rng.uniform(-9, 3, (len(q), 1))
+    davenport = [(rng.uniform(-4, 4, 3), i % len(DAVENPORT_AXES), ('extrinsic', 'intrinsic')[
+        i // len(DAVENPORT_AXES) % 2]) for i in range(max(n // 2, 8))]
+    powers = [(r, (0.5, -0.3, 2.0, 3.7, 1e-9, -2.0)[i % 6]) for i, r in enumerate(q)]
+    return [
+        Op('align_vectors', align, lambda c: X.alignment(*c)[0], E,
+           lambda c: so3.align_vectors(*c)[0], None,
+           {'scipy': lambda c: R_.align_vectors(*c)[0].as_quat()}),
+        Op('RotationSpline', splines, lambda c: X.two_keyframe_spline(*c), E,
+           lambda c: so3.RotationSpline(c[0], c[1])(c[2]), None,
+           {'scipy': lambda c: RotationSpline(c[0], R_.from_quat(c[1]))(c[2]).as_quat()}),
+        Op('rotation_group', groups, lambda c: [[X._m(v) for v in e] for e in
+                                                _exact_group_rows(c)], _group_error,
+           so3.rotation_group, None,
+           {'scipy': lambda c: R_.create_group(c).as_quat()}),
+        Op('reduce', reduce_cases, lambda c: X.reduce(c[0], so3.rotation_group(c[1])), E,
+           lambda c: so3.reduce(c[0], right=so3.rotation_group(c[1])), None,
+           {'scipy': lambda c: R_.from_quat(c[0]).reduce(
+               right=R_.from_quat(so3.rotation_group(c[1]))).as_quat()}),
+        Op('quat_to_mrp', list(q), X.mrp, _mrp_error, so3.quat_to_mrp, so3.quat_to_mrp,
+           {'scipy': lambda c: R_.from_quat(c).as_mrp()}),
+        Op('mrp_to_quat', list(mrp), X.from_mrp, E, so3.mrp_to_quat, so3.mrp_to_quat,
+           {'scipy': lambda c: R_.from_mrp(c).as_quat()}),
+        Op('davenport_to_quat', davenport,
+           lambda c: X.davenport(c[0], _unit_rows(DAVENPORT_AXES[c[1]]), c[2] == 'extrinsic'),
+           E, lambda c: so3.davenport_to_quat(c[0], DAVENPORT_AXES[c[1]], c[2]), None,
+           {'scipy': lambda c: R_.from_davenport(_unit_rows(DAVENPORT_AXES[c[1]]), c[2],
+                                                 c[0]).as_quat()}),
+        Op('quat_to_davenport', [(r, i % len(DAVENPORT_AXES), ('extrinsic', 'intrinsic')[
+            i // len(DAVENPORT_AXES) % 2]) for i, r in enumerate(q[: n // 2 + 8])],
+           lambda c: (X.canonical(X.unit(X.quat(c[0]))), _unit_rows(DAVENPORT_AXES[c[1]]),
+                      c[2] == 'extrinsic'), _davenport_case_error,
+           lambda c: so3.quat_to_davenport(c[0], DAVENPORT_AXES[c[1]], c[2]), None,
+           {'scipy': lambda c: R_.from_quat(c[0]).as_davenport(
+               _unit_rows(DAVENPORT_AXES[c[1]]), c[2])}),
+        Op('power', powers, lambda c: X.power(c[0], c[1]), E, lambda c: so3.power(c[0], c[1]),
+           lambda cs: so3.power(np.array([c[0] for c in cs]), np.array([c[1] for c in cs])),
+           {'scipy': _scipy_power}),
+    ]
+
+
+def _exact_group_rows(name):
+    """Exact elements of a group (60 digits): powers of the generators, closed."""
+    return X.group(name)
 
 
 def _norm(v):

@@ -54,7 +54,10 @@ OPERATIONS = [op.name for op in cases.operations(np.random.default_rng(0), 8)]
 
 
 def test_every_public_operation_is_measured():
-    assert set(OPERATIONS) == set(so3.__all__) - {'EULER_AXES'}
+    # not measured here: the constant, the warning class, and the two boolean answers
+    # (approx_equal: test_so3_metrics, alignment_is_unique: test_so3_alignment)
+    assert set(OPERATIONS) == set(so3.__all__) - {
+        'EULER_AXES', 'AlignmentWarning', 'alignment_is_unique', 'approx_equal'}
 
 
 @pytest.mark.parametrize('name', OPERATIONS)
