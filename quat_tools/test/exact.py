@@ -333,7 +333,7 @@ def two_keyframe_spline(times, qs, t):
 
 
 def reduce(q, group):
-    """Return the product ``q g`` of the largest ``|w|`` over the exact group elements (g float)."""
+    """Return the product ``q g`` of the largest ``|w|`` over the group elements (floats)."""
     p = unit(quat(q))
     best = max((hamilton(p, unit(quat(g))) for g in group), key=lambda r: abs(r[3]))
     return canonical(best)
