@@ -25,6 +25,7 @@ Conventions: quaternions ``[x, y, z, w]``, matrices row-major, radians, output q
 with w >= 0, output angles in [0, pi].
 """
 
+from contextlib import ExitStack
 import math
 import reprlib
 import sys
@@ -293,8 +294,10 @@ class QuatToolsNode(Node):
         a, b, weights = self._fields.vector_pairs(request)
         exact = len(a) == 1 or (weights is not None and math.inf in weights)
         unique = so3.alignment_is_unique(a, b, weights)
-        with warnings.catch_warnings():  # not unique: said in the message instead
-            warnings.simplefilter('ignore', so3.AlignmentWarning)
+        with ExitStack() as quiet:  # the warnings filters only when there is a warning
+            if not unique:  # said in the message instead
+                quiet.enter_context(warnings.catch_warnings())
+                warnings.simplefilter('ignore', so3.AlignmentWarning)
             q, rssd, *sensitivity = so3.align_vectors(
                 a, b, weights, return_sensitivity=not exact)
         response.rotation, response.rssd = messages.quat_to_msg(q), float(rssd)
