@@ -303,8 +303,8 @@ class RequestFields:
                              f'{float(times[index - 1])!r}; give strictly increasing times '
                              'less than 1.8e308 apart')
         queries = np.asarray(request.query_times, dtype=float)
-        self._check_length('query_times', len(queries), self.count_limit(request.compact),
-                           what='time')
+        # max_sample_count also with compact: the rates and accelerations are Vector3 lists
+        self._check_length('query_times', len(queries), what='time')
         check_finite(queries, 'query_times')
         outside = (queries < times[0]) | (queries > times[-1])
         if outside.any():

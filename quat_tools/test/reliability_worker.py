@@ -690,8 +690,10 @@ def alignment_spline_symmetry_corner_cases():
     for query in (-1e-300, 2.0000000000000004, 1e300, -INF):
         add('spline_orientations', dict(good, query_times=[1.0, query]),
             'nan' if math.isinf(query) else 'bad_times', '`query_times[1]`')
-    add('spline_orientations', dict(good, query_times=[1.0] * (DEFAULT_MAX_COUNT + 1)),
-        'bad_times', '`query_times`', str(DEFAULT_MAX_COUNT + 1), 'max_sample_count')
+    for compact in (False, True):
+        add('spline_orientations', dict(good, query_times=[1.0] * (DEFAULT_MAX_COUNT + 1),
+                                        compact=compact),
+            'bad_times', '`query_times`', str(DEFAULT_MAX_COUNT + 1), 'max_sample_count')
     add('spline_orientations', dict(good, keyframes_array=packed([[0, 0, 0, 1.0]] * 3)),
         'both_lists', 'keyframes_array', 'not both')
     for name in BAD_SYMMETRY_NAMES:

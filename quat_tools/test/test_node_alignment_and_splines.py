@@ -233,17 +233,19 @@ def test_spline_compact_and_list_forms_agree(caller):
     np.testing.assert_array_equal(path, quats_of(listed.orientations))
 
 
-def test_spline_query_limit_is_max_sample_count_or_max_compact_count(caller):
+def test_spline_query_limit_is_max_sample_count_also_compact(caller):
     times, keyframes = [0.0, 1.0], [GOOD, Quaternion(x=1.0, w=0.0)]
     queries = np.linspace(0.0, 1.0, 100_001).tolist()
-    assert_refused(caller.call('spline_orientations', times=times, keyframes=keyframes,
-                               query_times=queries, timeout_sec=30.0),
-                   ['`query_times`', '100001', 'max_sample_count'], 'spline_orientations')
+    for compact in (False, True):  # the rates and accelerations are lists either way
+        assert_refused(caller.call('spline_orientations', times=times, keyframes=keyframes,
+                                   query_times=queries, compact=compact, timeout_sec=30.0),
+                       ['`query_times`', '100001', 'max_sample_count'], 'spline_orientations')
     response = caller.call('spline_orientations', times=times, keyframes=keyframes,
-                           query_times=queries, compact=True, timeout_sec=60.0)
+                           query_times=queries[:20_000], compact=True, timeout_sec=60.0,
+                           resend_after_sec=60.0)
     assert response.success, response.message
-    assert len(response.orientations_array.xyzw) == 4 * 100_001
-    assert len(response.angular_rates) == 100_001
+    assert len(response.orientations_array.xyzw) == 4 * 20_000
+    assert len(response.angular_rates) == len(response.angular_accelerations) == 20_000
 
 
 K = [GOOD, Quaternion(w=1.0), Quaternion(z=1.0, w=1.0)]
