@@ -63,7 +63,7 @@ TARGETED = ('quaternion_to_matrix', 'matrix_to_quaternion', 'quaternion_to_axis_
             'quaternion_to_euler', 'euler_to_quaternion', 'compose_orientations',
             'orientation_distance')
 OTHERS = ('interpolate_orientations', 'average_orientations', 'nearest_orientation',
-          'sample_orientations')
+          'sample_orientations', 'align_vectors', 'spline_orientations')
 POOL = 32  # distinct requests per service, used in turn
 
 
@@ -108,6 +108,14 @@ def request_pools(seed=5):
         add['nearest_orientation'](t['nearest_orientation'].Request(
             query=_quat(p), candidates=[_quat(r) for r in so3.sample_uniform(100, rng)]))
         add['sample_orientations'](t['sample_orientations'].Request(count=10, seed=3))
+        b = rng.standard_normal((10, 3))
+        a = so3.rotate(p, b) + 0.01 * rng.standard_normal((10, 3))
+        add['align_vectors'](t['align_vectors'].Request(
+            a=[Vector3(x=x, y=y, z=z) for x, y, z in a.tolist()],
+            b=[Vector3(x=x, y=y, z=z) for x, y, z in b.tolist()]))
+        add['spline_orientations'](t['spline_orientations'].Request(
+            times=[0.0, 1.0, 2.0, 3.0, 4.0], query_times=np.linspace(0.0, 4.0, 20),
+            keyframes=[_quat(r) for r in so3.sample_near(p, 1.0, 5, rng)]))
     pools[FLOOR] = pools[FLOOR14] = [SetBool.Request(data=bool(i % 2)) for i in range(POOL)]
     pools[FLOOR_TYPED] = pools['quaternion_to_matrix']
     return pools
