@@ -25,7 +25,7 @@ import math
 import operator
 
 import numpy as np
-from scipy.spatial.transform import Rotation, Slerp
+from scipy.spatial.transform import Rotation, RotationSpline, Slerp
 
 from common import ratio, side_by_side
 from quat_tools import so3
@@ -49,10 +49,35 @@ def _inputs(n, seed=1):
         angle = float(angle)  # what a service request holds
     rotvec = axis * np.asarray(angle)[..., None]
     euler = rng.uniform(-1.5, 1.5, shape + (3,))
-    return {'p': p, 'q': q, 'matrix': matrix, 'matrix2': Rotation.from_quat(q).as_matrix(),
+    # align_vectors: n pairs a ~ R b (noisy); spline: min(n, 1000) keyframes, n query times
+    b = rng.standard_normal((max(n, 1), 3))
+    a = Rotation.from_quat(p.reshape(-1, 4)[0]).apply(b) + 0.01 * rng.standard_normal(b.shape)
+    keyframes = max(min(n, SPLINE_KEYFRAMES), 2)
+    key_times = np.cumsum(rng.uniform(0.1, 1.0, keyframes))
+    key_quats = Rotation.random(keyframes, rng=rng).as_quat()
+    query_times = rng.uniform(key_times[0], key_times[-1], shape)
+    if n == 1:
+        query_times = float(query_times)
+    mrp = Rotation.from_quat(p).as_mrp()
+    return {'a': a, 'b': b, 'key_times': key_times, 'key_quats': key_quats,
+            'query_times': query_times, 'mrp': mrp,
+            'p': p, 'q': q, 'matrix': matrix, 'matrix2': Rotation.from_quat(q).as_matrix(),
             'axis': axis, 'angle': angle, 'rotvec': rotvec, 'euler': euler,
             'vectors': rng.standard_normal(shape + (3,)), 'weights': rng.uniform(0.0, 1.0, n),
             'rng': np.random.default_rng(seed), 'n': n}
+
+
+# RotationSpline rows: at most this many keyframes (the issue's 1e3), evaluated at N times.
+SPLINE_KEYFRAMES = 1_000
+
+
+# Davenport rows: general axes (n1 . n3 != 0, neighbours orthogonal), extrinsic.
+DAVENPORT_AXES = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 0.0, 1.0]]) / np.array(
+    [[1.0], [1.0], [math.sqrt(2.0)]])
+
+
+# reduce and the symmetric distance: the cube group (24 elements) on the right.
+CUBE = Rotation.create_group('O')
 
 
 # sample_near: radius of the ball in the bench, and scipy's way to sample it (no ball sampler
@@ -142,7 +167,49 @@ def operations(d):
                     lambda: _scipy_nearest(ends[0], many)),
         'sample_near': (lambda: so3.sample_near(ends[1], BALL_RADIUS, n, rng),
                         lambda: scipy_sample_near(ends[1], n, rng)),
+        # issue 16
+        'align_vectors': (lambda: so3.align_vectors(d['a'], d['b']),
+                          lambda: _scipy_align(d['a'], d['b'])),
+        'RotationSpline': (lambda: so3.RotationSpline(d['key_times'], d['key_quats'])(
+            d['query_times']), lambda: RotationSpline(d['key_times'], Rotation.from_quat(
+                d['key_quats']))(d['query_times']).as_quat()),
+        'reduce': (lambda: so3.reduce(p, right='O'),
+                   lambda: _scipy_reduce(p)),
+        'distance_symmetric': (lambda: so3.distance(p, q, symmetry='O'),
+                               lambda: _scipy_symmetric_distance(p, q)),
+        'quat_to_mrp': (lambda: so3.quat_to_mrp(p), lambda: Rotation.from_quat(p).as_mrp()),
+        'mrp_to_quat': (lambda: so3.mrp_to_quat(d['mrp']),
+                        lambda: Rotation.from_mrp(d['mrp']).as_quat()),
+        'quat_to_davenport': (lambda: so3.quat_to_davenport(p, DAVENPORT_AXES),
+                              lambda: Rotation.from_quat(p).as_davenport(DAVENPORT_AXES,
+                                                                         'extrinsic')),
+        'davenport_to_quat': (lambda: so3.davenport_to_quat(euler, DAVENPORT_AXES),
+                              lambda: Rotation.from_davenport(DAVENPORT_AXES, 'extrinsic',
+                                                              euler).as_quat()),
+        'power': (lambda: so3.power(p, 0.37), lambda: (Rotation.from_quat(p) ** 0.37).as_quat()),
+        'approx_equal': (lambda: so3.approx_equal(p, q),
+                         lambda: Rotation.from_quat(p).approx_equal(Rotation.from_quat(q))),
     }
+
+
+def _scipy_align(a, b):
+    r, rssd = Rotation.align_vectors(a, b)
+    return r.as_quat(), rssd
+
+
+def _scipy_reduce(p):
+    """Reduce by the cube group (scipy's reduce needs a stack: a single one as (1, 4))."""
+    if np.ndim(p) == 1:
+        return Rotation.from_quat(p[None]).reduce(right=CUBE).as_quat()[0]
+    return Rotation.from_quat(p).reduce(right=CUBE).as_quat()
+
+
+def _scipy_symmetric_distance(p, q):
+    """Smallest angle of p^-1 q g over the cube group, the scipy way (reduce the product)."""
+    relative = Rotation.from_quat(p).inv() * Rotation.from_quat(q)
+    if relative.single:
+        return Rotation.from_quat(relative.as_quat()[None]).reduce(right=CUBE).magnitude()[0]
+    return relative.reduce(right=CUBE).magnitude()
 
 
 # Rows reported without a target (none: every public operation with a scipy counterpart has
@@ -170,6 +237,16 @@ SCIPY_NAMES = {
     'average_weighted': 'Rotation.mean(weights).as_quat()',
     'nearest': 'argmin((r.inv() * rs).magnitude())',
     'sample_near': 'Rotation.random, kept within pi/2 (rejection)',
+    'align_vectors': 'Rotation.align_vectors(a, b) (N pairs)',
+    'RotationSpline': 'RotationSpline(times, r)(t) (min(N, 1000) keyframes, N times)',
+    'reduce': "r.reduce(right=create_group('O'))",
+    'distance_symmetric': "(r1.inv() * r2).reduce(right=create_group('O')).magnitude()",
+    'quat_to_mrp': 'from_quat().as_mrp()',
+    'mrp_to_quat': 'from_mrp().as_quat()',
+    'quat_to_davenport': "from_quat().as_davenport(axes, 'extrinsic')",
+    'davenport_to_quat': "from_davenport(axes, 'extrinsic', angles).as_quat()",
+    'power': '(r ** 0.37).as_quat()',
+    'approx_equal': 'r1.approx_equal(r2)',
 }
 
 
@@ -229,6 +306,18 @@ def check_agreement():
         close('nearest', ours['nearest'][2], theirs['nearest'][2], 1e-7)
         close('rotate', ours['rotate'], theirs['rotate'], 1e-12)
         close('matrix_distance', ours['matrix_distance'], theirs['matrix_distance'], 1e-7)
+        for name in ('reduce', 'mrp_to_quat', 'davenport_to_quat', 'power', 'RotationSpline'):
+            if not _same_rotations(ours[name], theirs[name]):
+                problems.append(f'{name} (N={n}) differs from scipy')
+        if not _same_rotations(ours['align_vectors'][0], theirs['align_vectors'][0]):
+            problems.append(f'align_vectors (N={n}) differs from scipy')
+        close('distance_symmetric', ours['distance_symmetric'], theirs['distance_symmetric'],
+              1e-7)
+        close('quat_to_mrp', np.abs(ours['quat_to_mrp']), np.abs(theirs['quat_to_mrp']))
+        close('quat_to_davenport', np.cos(ours['quat_to_davenport']),
+              np.cos(theirs['quat_to_davenport']), 1e-7)
+        if not np.array_equal(np.ravel(ours['approx_equal']), np.ravel(theirs['approx_equal'])):
+            problems.append(f'approx_equal (N={n}) differs from scipy')
         # Random draws differ; both must lie in the ball around the same center.
         center = d['q'].reshape(-1, 4)[0]
         for side, samples in (('ours', ours['sample_near']), ('scipy', theirs['sample_near'])):

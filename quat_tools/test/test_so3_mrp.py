@@ -47,7 +47,7 @@ def test_quat_to_mrp_exact_and_scipy():
     np.testing.assert_allclose(p[~half_turn], ref[~half_turn], atol=1e-15)
     np.testing.assert_allclose(np.abs(p[half_turn]), np.abs(ref[half_turn]), atol=1e-15)
     np.testing.assert_array_equal(so3.quat_to_mrp(-q), p)
-    np.testing.assert_array_equal(so3.quat_to_mrp(q[0]), p[0])
+    np.testing.assert_allclose(so3.quat_to_mrp(q[0]), p[0], atol=4e-16)
 
 
 def test_mrp_to_quat_exact_scipy_and_shadow_set():

@@ -28,7 +28,8 @@ import warnings
 
 import numpy as np
 
-from ._common import _as_array, _canonicalize_unit, _check_finite, _first_index, _IDENTITY
+from ._common import (
+    _BLOCK_ROWS, _IDENTITY, _as_array, _canonicalize_unit, _check_finite, _first_index)
 from .matrices import matrix_to_quat
 from .quaternions import _hamilton
 
@@ -63,7 +64,10 @@ def _pairs(a, b, weights):
         raise ValueError('Expected `a` and `b` to have at least one vector, got shape (0, 3).')
     for name, v in (('a', a), ('b', b)):
         _check_finite(v, name)
-        zero = ~(v != 0.0).any(axis=-1)
+        with np.errstate(under='ignore'):
+            zero = np.einsum('ij,ij->i', v, v) == 0.0  # zero, or tiny: checked exactly below
+        if zero.any():
+            zero[zero] = ~(v[zero] != 0.0).any(axis=-1)
         if zero.any():
             raise ValueError(f'Expected `{name}` to have non-zero vectors, got a zero vector '
                              f'at index {_first_index(zero)[0]}.')
@@ -113,13 +117,17 @@ def _optimal_quat(B):
     return matrix_to_quat(u @ vh) + 0.0, unique, s
 
 
+def _transposed_matrix(q):
+    """``R(q)^T`` (3, 3), contiguous: rows ``v @ R^T`` are the rotated vectors ``R v``."""
+    x, y, z, w = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)],
+                     [2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)],
+                     [2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)]])
+
+
 def _rotated(q, v):
     """Rows ``R(q) v`` of vectors v (n, 3)."""
-    x, y, z, w = q
-    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                  [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                  [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-    return v @ R.T
+    return v @ _transposed_matrix(q)
 
 
 def _unit_rows(v):
@@ -178,18 +186,25 @@ def _solve(a, b, w, primary):
 
 def _rssd(q, a, b, w, primary):
     """``sqrt(sum w_i |a_i - R b_i|^2)`` from the residuals (the infinite weight counts 0)."""
-    residual = a - _rotated(q, b)
     if primary is not None:
-        residual[primary] = 0.0
         w = w.copy()
         w[primary] = 0.0
+    rotation = _transposed_matrix(q)
+    total, largest = 0.0, 0.0
     with np.errstate(over='ignore', under='ignore'):
-        squares = np.einsum('ij,ij->i', residual, residual)
-        total = squares.sum() if w is None else w @ squares
-    if 1e-290 < total < math.inf or not residual.any():
+        for start in range(0, len(a), _BLOCK_ROWS):  # cache-sized blocks
+            rows = slice(start, start + _BLOCK_ROWS)
+            residual = b[rows] @ rotation
+            residual -= a[rows]
+            if primary is not None and start <= primary < start + _BLOCK_ROWS:
+                residual[primary - start] = 0.0
+            squares = np.einsum('ij,ij->i', residual, residual)
+            total += squares.sum() if w is None else w[rows] @ squares
+            largest = max(largest, float(np.abs(residual).max()))
+    if 1e-290 < total < math.inf or largest == 0.0:
         return math.sqrt(total)
     # huge or tiny vectors: the same sum scaled by a power of two (no overflow, no underflow)
-    exponent = math.frexp(np.abs(residual).max())[1]
+    exponent = math.frexp(largest)[1]
     return math.ldexp(_rssd(q, np.ldexp(a, -exponent), np.ldexp(b, -exponent), w, None),
                       exponent) if w is None or np.isfinite(w).all() else math.inf
 

@@ -428,7 +428,7 @@ def rotvec_to_quat(rotvec):
     v = _as_array(rotvec, 'rotvec', (3,))
     q = _blockwise(_rotvec_block, v, (4,))
     if q is not None:
-        return _rotvec_cube_turns(q, v)
+        return q
     # Rare: extreme magnitudes or non-finite values (validated here).
     _check_finite(v, 'rotvec')
     axis, angle = _split_norm(v)
@@ -490,4 +490,11 @@ def _rotvec_block(v):
         return None
     angle = np.sqrt(norm2)
     # Zero vectors: any non-zero stand-in length gives the factor 0, the identity.
-    return _quat_from_unit_axis(v, angle, np.maximum(angle, _SAFE_NORM2_MIN))
+    q = _quat_from_unit_axis(v, angle, np.maximum(angle, _SAFE_NORM2_MIN))
+    # Lengths near a multiple of pi / 6 (the cube turns, within a few ulps; a cheap pass in
+    # cache) are checked for the cube rotations
+    ratio = angle * (6.0 / math.pi)
+    near = np.abs(ratio - np.rint(ratio)) <= 1e-14 * ratio
+    if near.any():
+        q[near] = _rotvec_cube_turns(q[near], v[near])
+    return q

@@ -31,7 +31,7 @@ from ._common import (
     _unit_quat)
 from ._angles import _array_half_cos_sin, _float_half_cos_sin
 from .quaternions import conjugate, multiply
-from .axangles import axis_angle_to_quat, quat_to_axis_angle
+from .axangles import axis_angle_to_quat, quat_to_axis_angle, quat_to_rotvec, rotvec_to_quat
 from .metrics import distance
 
 
@@ -252,6 +252,10 @@ def power(q, t):
        (``q = cos(theta/2) + sin(theta/2) n``).
 
     """
+    single = _single_floats(q, 4)
+    if single is not None and type(t) in (float, int) and math.isfinite(t) and t not in (
+            0, 1, -1):  # one rotation: the float paths of the rotation vector
+        return rotvec_to_quat(quat_to_rotvec(single) * t)
     unit = _unit_quat(q, 'q')
     exponent = _as_array(t, 't', ())
     _check_finite(exponent, 't')

@@ -25,7 +25,8 @@ Imports: :mod:`._common`.
 import numpy as np
 
 from ._common import (
-    _as_array, _blockwise, _canonicalize_unit, _check_finite, _split_norm, _unit_quat,
+    _ARRAY_OPS, _as_array, _blockwise, _canonical_sign, _canonical_unit_floats,
+    _canonicalize_unit, _check_finite, _moderate_quat, _single_floats, _split_norm,
     _where_text)
 
 
@@ -50,18 +51,29 @@ def quat_to_mrp(q):
        Sciences 41(4), 1993, pp. 439-517.
 
     """
-    unit = _unit_quat(q, 'q')
-    return unit[..., :3] / (1.0 + unit[..., 3:])
+    single = _single_floats(q, 4)
+    if single is not None:
+        x, y, z, w = _canonical_unit_floats(single)
+        return np.array([x / (1.0 + w), y / (1.0 + w), z / (1.0 + w)])
+    return _blockwise(_quat_mrp_block, _moderate_quat(q, 'q'), (3,))
+
+
+def _quat_mrp_block(q):
+    """MRP (n, 3) of quaternions (n, 4) of moderate norms: ``+-v / (|q| + |w|)``."""
+    norm = np.sqrt(np.einsum('ij,ij->i', q, q))
+    w = q[:, 3]
+    factor = _canonical_sign(_ARRAY_OPS, q) / (norm + np.abs(w))
+    return q[:, :3] * factor[:, None]
 
 
 def _mrp_block(p):
-    """Quaternions (n, 4) of MRP (n, 3) whose squared norms do not overflow."""
+    """Quaternions (n, 4) of MRP (n, 3) whose squared norms do not overflow (unit to rounding)."""
     p2 = np.einsum('ij,ij->i', p, p)
     q = np.empty((len(p), 4))
-    scale = 2.0 / (1.0 + p2)
-    q[:, :3] = p * scale[:, None]
-    q[:, 3] = (1.0 - p2) / (1.0 + p2)
-    return _canonicalize_unit(_unit_quat(q, 'q'))
+    inverse = 1.0 / (1.0 + p2)
+    np.multiply(p, (inverse + inverse)[:, None], out=q[:, :3])
+    np.multiply(1.0 - p2, inverse, out=q[:, 3])
+    return _canonicalize_unit(q) + 0.0
 
 
 def mrp_to_quat(p):
@@ -89,6 +101,12 @@ def mrp_to_quat(p):
     .. [1] M. D. Shuster, "A survey of attitude representations", 1993.
 
     """
+    single = _single_floats(p, 3, allow_zero=True)
+    if single is not None and max(map(abs, single)) <= 1e150:
+        p2 = single[0] * single[0] + single[1] * single[1] + single[2] * single[2]
+        scale = 2.0 / (1.0 + p2)
+        return np.array(_canonical_unit_floats([c * scale for c in single]
+                                               + [(1.0 - p2) / (1.0 + p2)]))
     a = _as_array(p, 'p', (3,))
     _check_finite(a, 'p')
     large = np.abs(a).max(axis=-1, initial=0.0) > 1e150
