@@ -17,9 +17,14 @@ Rotations in 3-D (the group SO(3)) with unit quaternions, using numpy only.
 
 This package has no ROS dependency; it needs only numpy (>= 1.22).  Its modules, one per
 concern: :mod:`.quaternions` (algebra), :mod:`.matrices`, :mod:`.axangles` (axis-angle and
-rotation vectors), :mod:`.euler`, :mod:`.metrics` (distances, nearest), :mod:`.sampling`,
-:mod:`.interpolation` (slerp, averaging), on the shared helpers of :mod:`._common`; every
-public name is re-exported here, so ``from quat_tools import so3`` is all a user needs.
+rotation vectors), :mod:`.euler`, :mod:`.davenport` (angles about any axes with orthogonal
+neighbours), :mod:`.mrp` (modified Rodrigues parameters), :mod:`.groups` (finite rotation
+groups, ``reduce``), :mod:`.metrics` (distances, with symmetries, nearest, ``approx_equal``),
+:mod:`.sampling`, :mod:`.alignment` (``align_vectors``, Wahba's problem),
+:mod:`.interpolation` (slerp, averaging, ``power``), :mod:`.splines` (``RotationSpline``), on
+the shared helpers of :mod:`._common` and :mod:`._angles`; every public name is re-exported
+here, so ``from quat_tools import so3`` is all a user needs.  Together they cover scipy's
+``Rotation`` on SO(3).
 
 Conventions
 -----------
@@ -38,6 +43,9 @@ Conventions
 * Input quaternions need not be unit: they are normalized.  ``q`` and ``-q``
   are the same rotation.  Every returned quaternion is unit and *canonical*:
   ``w >= 0`` and, if ``w == 0``, the first non-zero of ``x, y, z`` is positive.
+* The rotations of the cube group (``rotation_group('O')``) are exact through every
+  conversion: the floats ``k * np.pi / 2`` and ``2 * np.pi / 3`` are taken as those angles
+  and axes along the cube's axes (integer, scaled or rounded unit ones) as those directions.
 * Normalization is exactly scale invariant (inputs are first scaled by a power
   of two), so any non-zero finite quaternion works, even with components like
   ``1e-300`` or ``1e300``.  Only a quaternion whose four components are all
@@ -48,8 +56,10 @@ Errors
 Invalid input raises ``ValueError`` with a message that names the argument and
 the problem: wrong shape, non-real or non-finite values, zero norm, a matrix
 that is not a rotation (with its orthogonality error and determinant), an
-unknown Euler axes string (listing the valid ones), bad sizes or weights.  No
-numpy floating point warning is emitted for any input.
+unknown Euler axes string (listing the valid ones), an unknown group name (listing
+the allowed forms), bad sizes or weights.  No numpy floating point warning is emitted
+for any input.  :func:`align_vectors` warns with :class:`AlignmentWarning` when the optimal
+rotation is not unique (:func:`alignment_is_unique` gives the same test as a bool).
 
 References
 ----------
@@ -68,6 +78,12 @@ References
 .. [6] N. J. Higham, "Matrix nearness problems and applications", in
    Applications of Matrix Theory, Oxford University Press, 1989 (orthogonal
    Procrustes / polar decomposition).
+.. [7] F. L. Markley, "Attitude determination using vector observations and the
+   singular value decomposition", J. Astronautical Sciences 36(3), 1988.
+.. [8] P. B. Davenport, "Rotations about nonorthogonal axes", AIAA Journal 11(6),
+   1973, pp. 853-857.
+.. [9] M. D. Shuster, "A survey of attitude representations", J. Astronautical
+   Sciences 41(4), 1993, pp. 439-517.
 
 """
 
