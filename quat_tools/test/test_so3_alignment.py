@@ -160,6 +160,15 @@ def test_collinear_sets_warn_and_still_answer():
         if w is None:
             assert np.allclose(rotated / np.linalg.norm(rotated, axis=1, keepdims=True),
                                np.array(a) / np.linalg.norm(a, axis=1, keepdims=True))
+    # collinear up to rounding: B has rank 1 plus rounding noise
+    rng = np.random.default_rng(6)
+    direction = np.array([0.1, 0.7, 0.3]) / np.linalg.norm([0.1, 0.7, 0.3])
+    lengths = rng.uniform(0.5, 2.0, (9, 1))
+    other = so3.rotate(so3.euler_to_quat([0.3, 0.2, 0.1]), direction)
+    assert not so3.alignment_is_unique(lengths * direction, lengths * 1.1 * other)
+    with pytest.warns(so3.AlignmentWarning):
+        q, _ = so3.align_vectors(lengths * direction, lengths * 1.1 * other)
+    assert np.allclose(so3.rotate(q, other), direction, atol=1e-15)
     a, b, w = noisy_sets(5, 10, 0.1)
     assert so3.alignment_is_unique(a, b, w)
     assert so3.alignment_is_unique(a[:2], b[:2])

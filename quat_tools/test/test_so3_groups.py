@@ -90,7 +90,7 @@ def test_rotation_group_bad_names():
 
 def test_reduce_matches_scipy_and_brute_force():
     q = Rotation.random(300, random_state=1).as_quat() * 3.0
-    for left, right in (('O', None), (None, 'O'), ('D3', 'T'), ('C4', 'I')):
+    for left, right in (('O', None), (None, 'O'), ('D3', 'T'), ('C4', 'I'), ('C8', 'D8')):
         lq = None if left is None else so3.rotation_group(left)
         rq = None if right is None else so3.rotation_group(right)
         reduced, li, ri = so3.reduce(q, left, right, return_indices=True)

@@ -196,8 +196,6 @@ def _rssd(q, a, b, w, primary):
             rows = slice(start, start + _BLOCK_ROWS)
             residual = b[rows] @ rotation
             residual -= a[rows]
-            if primary is not None and start <= primary < start + _BLOCK_ROWS:
-                residual[primary - start] = 0.0
             squares = np.einsum('ij,ij->i', residual, residual)
             total += squares.sum() if w is None else w[rows] @ squares
             largest = max(largest, float(np.abs(residual).max()))
