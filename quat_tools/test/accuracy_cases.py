@@ -363,10 +363,16 @@ def _group_error(ours, exact):
 
 def _davenport_case_error(ours, exact):
     """Backward error: the exact rotation of the returned angles against the input."""
-    q, axes, extrinsic = exact
+    q, axes, extrinsic, _ = exact
     rotation = X.davenport(ours, axes, extrinsic)
     return min(max(abs(a - b) for a, b in zip(rotation, q)),
                max(abs(a + b) for a, b in zip(rotation, q))) / X.EPS
+
+
+def _davenport_locked(c):
+    """True for a case within 1e-7 of gimbal lock (the LOCK_BAND, as for Euler angles)."""
+    return bool(so3.quat_to_davenport(c[0], DAVENPORT_AXES[c[1]], c[2],
+                                      return_gimbal_lock=True)[1])
 
 
 def _scipy_power(c):
@@ -414,10 +420,11 @@ def _issue16_operations(rng, n, q, so3):
         Op('quat_to_davenport', [(r, i % len(DAVENPORT_AXES), ('extrinsic', 'intrinsic')[
             i // len(DAVENPORT_AXES) % 2]) for i, r in enumerate(q[: n // 2 + 8])],
            lambda c: (X.canonical(X.unit(X.quat(c[0]))), _unit_rows(DAVENPORT_AXES[c[1]]),
-                      c[2] == 'extrinsic'), _davenport_case_error,
+                      c[2] == 'extrinsic', _davenport_locked(c)), _davenport_case_error,
            lambda c: so3.quat_to_davenport(c[0], DAVENPORT_AXES[c[1]], c[2]), None,
            {'scipy': lambda c: R_.from_quat(c[0]).as_davenport(
-               _unit_rows(DAVENPORT_AXES[c[1]]), c[2])}),
+               _unit_rows(DAVENPORT_AXES[c[1]]), c[2])},
+           region=lambda answer: LOCK_BAND if answer[3] else None),
         Op('power', powers, lambda c: X.power(c[0], c[1]), E, lambda c: so3.power(c[0], c[1]),
            lambda cs: so3.power(np.array([c[0] for c in cs]), np.array([c[1] for c in cs])),
            {'scipy': _scipy_power}),

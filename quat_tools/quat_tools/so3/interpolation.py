@@ -29,9 +29,9 @@ from ._common import (
     _BLOCK_ROWS, _IDENTITY, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _as_angle_array, _as_array,
     _broadcast_lead, _canonicalize_unit, _check_finite, _shape_mismatch, _single_floats,
     _unit_quat)
-from ._angles import _array_half_cos_sin, _float_half_cos_sin
+from ._angles import _CUBE_TURNS, _array_half_cos_sin, _cube_half_angles, _float_half_cos_sin
 from .quaternions import conjugate, multiply
-from .axangles import axis_angle_to_quat, quat_to_axis_angle, quat_to_rotvec, rotvec_to_quat
+from .axangles import _cube_turn_rows, quat_to_axis_angle, quat_to_rotvec, rotvec_to_quat
 from .metrics import distance
 
 
@@ -260,8 +260,18 @@ def power(q, t):
     exponent = _as_array(t, 't', ())
     _check_finite(exponent, 't')
     _broadcast_lead(('q', unit, 1), ('t', exponent, 0))
+    # half-angle phi = atan2(|v|, w) of the canonical q, then [sin(phi t) v / |v|, cos(phi t)]
     axis, angle = quat_to_axis_angle(unit)
-    result = axis_angle_to_quat(axis, angle * exponent)
+    half = 0.5 * angle * exponent
+    result = np.empty(np.broadcast_shapes(half.shape, unit.shape[:-1]) + (4,))
+    result[..., :3] = axis * np.sin(half)[..., None]
+    result[..., 3] = np.cos(half)
+    result *= np.where(result[..., 3:] < 0.0, -1.0, 1.0)
+    full = np.broadcast_to(2.0 * half, result.shape[:-1])
+    cube, values = _cube_half_angles(full, _CUBE_TURNS)  # cube turns: the exact rows
+    if cube is not None:
+        result[cube] = _cube_turn_rows(np.broadcast_to(axis, result.shape[:-1] + (3,))[cube],
+                                       values)
     lead = result.shape[:-1]
     exponent = np.broadcast_to(exponent, lead)
     unit = np.broadcast_to(unit, lead + (4,))
