@@ -27,11 +27,11 @@ import numpy as np
 
 from ._common import (
     _BLOCK_ROWS, _IDENTITY, _SAFE_NORM2_MAX, _SAFE_NORM2_MIN, _as_angle_array, _as_array,
-    _broadcast_lead, _canonicalize_unit, _check_finite, _shape_mismatch, _single_floats,
-    _unit_quat)
+    _broadcast_lead, _canonical_floats, _canonicalize_unit, _check_finite, _shape_mismatch,
+    _single_floats, _unit_quat)
 from ._angles import _CUBE_TURNS, _array_half_cos_sin, _cube_half_angles, _float_half_cos_sin
 from .quaternions import conjugate, multiply
-from .axangles import _cube_turn_rows, quat_to_axis_angle, quat_to_rotvec, rotvec_to_quat
+from .axangles import _cube_turn_rows, quat_to_axis_angle
 from .metrics import distance
 
 
@@ -254,8 +254,14 @@ def power(q, t):
     """
     single = _single_floats(q, 4)
     if single is not None and type(t) in (float, int) and math.isfinite(t) and t not in (
-            0, 1, -1):  # one rotation: the float paths of the rotation vector
-        return rotvec_to_quat(quat_to_rotvec(single) * t)
+            0, 1, -1):  # one rotation: in plain floats
+        axis, angle = quat_to_axis_angle(single)
+        full = float(angle) * t
+        values = _CUBE_TURNS.get(0.5 * full)
+        if values is not None and angle:
+            return _cube_turn_rows(axis[None], np.array([values]))[0]
+        sin, cos = math.sin(0.5 * full), math.cos(0.5 * full)
+        return np.array(_canonical_floats([c * sin for c in axis.tolist()] + [cos]))
     unit = _unit_quat(q, 'q')
     exponent = _as_array(t, 't', ())
     _check_finite(exponent, 't')
