@@ -103,9 +103,9 @@ class ServiceCaller:
         Call service ``name`` with ``compact: true``; return its orientations as an (n, 4) array.
 
         For the services of ``COMPACT_RESPONSES`` (sample_orientations,
-        interpolate_orientations). The array is a view of the response's ``QuaternionArray``
-        (no copy). Raises ``ValueError`` with the node's message when it refuses the request.
-        ``resend_after_sec`` is that of :meth:`call`.
+        interpolate_orientations, spline_orientations). The array is a view of the response's
+        ``QuaternionArray`` (no copy). Raises ``ValueError`` with the node's message when it
+        refuses the request. ``resend_after_sec`` is that of :meth:`call`.
         """
         response = self.call(name, timeout_sec=timeout_sec, resend_after_sec=resend_after_sec,
                              compact=True, **fields)

@@ -16,8 +16,9 @@
 Large requests off the dispatch loop: a few worker threads and a bound on what they hold.
 
 :class:`LargeRequests` owns the requests that the dispatch loop (:mod:`quat_tools.dispatch`)
-hands over because their work grows with the request (which ones: ``is_large``, from the table
-in :mod:`quat_tools.services`). Its threads call the service's callback and send the answer
+hands over because their work grows with the request: a request of a service ``add``-ed under a
+name of ``sizes`` (default :data:`quat_tools.services.REQUEST_SIZES`) whose size is
+``threshold`` or more. Its threads call the service's callback and send the answer
 themselves, so the loop goes on answering small requests meanwhile (numpy releases the GIL in
 the heavy parts). At most ``limit`` large requests are held at once, running or waiting for a
 thread: one more is refused at once with ``refusal(service, text)``, a text that says the node
@@ -28,23 +29,28 @@ from collections import deque
 import threading
 import time
 
+from quat_tools.services import (
+    LARGE_REQUEST_LIMIT, LARGE_REQUEST_SIZE, LARGE_REQUEST_THREADS, REQUEST_SIZES)
+
 
 class LargeRequests:
     """Answer large requests from ``threads`` worker threads, holding at most ``limit``."""
 
-    def __init__(self, threads, limit, is_large, refusal, on_error=None):
+    def __init__(self, reject, on_error=None, sizes=REQUEST_SIZES, threshold=LARGE_REQUEST_SIZE,
+                 threads=LARGE_REQUEST_THREADS, limit=LARGE_REQUEST_LIMIT):
         """
         Start the threads.
 
-        ``is_large(service)`` returns None for a service whose requests all stay in the loop,
-        else ``large(request) -> bool``. ``refusal(service, text)`` returns the response that
-        refuses a request over the limit. ``on_error(text)`` reports an exception that escaped
-        a callback (the thread keeps serving; the client gets no answer, as with rclpy).
+        ``reject(srv_type, name, text)`` returns the response that refuses a request over the
+        limit. ``on_error(text)`` reports an exception that escaped a callback (the thread keeps
+        serving; the client gets no answer, as with rclpy). ``sizes``: service name ->
+        ``size(request)``.
         """
         if threads < 1 or limit < threads:
             raise ValueError(f'Expected 1 <= `threads` <= `limit`, got {threads} and {limit}')
-        self.limit = limit
-        self._is_large, self._refusal, self._on_error = is_large, refusal, on_error
+        self.limit, self.threshold = limit, threshold
+        self._sizes, self._reject, self._on_error = sizes, reject, on_error
+        self._names = {}  # service -> its name in `sizes`
         self._wake = threading.Condition()
         self._waiting = deque()
         self._held = 0  # running + waiting
@@ -55,14 +61,19 @@ class LargeRequests:
         for thread in self._threads:
             thread.start()
 
+    def add(self, name, service):
+        """Know ``service`` as ``name`` (a key of ``sizes`` or not); return the service."""
+        self._names[service] = name
+        return service
+
     def offload(self, service):
         """Return the submit function of ``service`` for the dispatch loop, or None."""
-        large = self._is_large(service)
-        if large is None:
+        size = self._sizes.get(self._names.get(service))
+        if size is None:
             return None
 
         def submit(service, request, header):
-            if not large(request):
+            if size(request) < self.threshold:
                 return False
             self.submit(service, request, header)
             return True
@@ -79,7 +90,7 @@ class LargeRequests:
             else:
                 self.refused += 1
         if not accepted:
-            service.send_response(self._refusal(service, (
+            service.send_response(self._reject(service.srv_type, self._names[service], (
                 f'busy: {self.limit} large requests are being served or waiting (the limit); '
                 'try again when one is answered')), header)
 

@@ -25,10 +25,12 @@ Conventions: quaternions ``[x, y, z, w]``, matrices row-major, radians, output q
 with w >= 0, output angles in [0, pi].
 """
 
+from contextlib import ExitStack
 import math
 import reprlib
 import sys
 import time
+import warnings
 
 import numpy as np
 from rclpy.exceptions import ParameterException
@@ -45,9 +47,8 @@ from quat_tools.publication import SetPublisher
 from quat_tools.refusal_log import RefusalLog
 from quat_tools.request_fields import as_fields, check_finite, RequestFields
 from quat_tools.services import (
-    LARGE_REQUEST_LIMIT, LARGE_REQUEST_SIZE, LARGE_REQUEST_THREADS, QOS_OVERRIDE_CHOICES,
-    QOS_OVERRIDES, QUATERNIONS_QOS, QUATERNIONS_TOPIC, REQUEST_SIZES, SAMPLES_QOS, SAMPLES_TOPIC,
-    SERVICE_TYPES)
+    QOS_OVERRIDE_CHOICES, QOS_OVERRIDES, QUATERNIONS_QOS, QUATERNIONS_TOPIC, SAMPLES_QOS,
+    SAMPLES_TOPIC, SERVICE_TYPES)
 from quat_tools.spin import spin_node
 
 # Shortest time between two warnings that publish_period is shorter than a set's build (s).
@@ -85,15 +86,11 @@ class QuatToolsNode(Node):
 
         self._sets = SetPublisher(self._samples_publisher, self._quaternions_publisher,
                                   self._configured_set, self.get_logger().error)
-        # The handler of service `name` is the method `_name`.
-        self._service_names = {}
+        # The handler of service `name` is the method `_name`; spin_node offloads large requests.
+        self.large_requests = LargeRequests(self._reject, self.get_logger().error)
         for name, srv_type in SERVICE_TYPES.items():
-            service = self.create_service(
-                srv_type, '~/' + name, self._serve(name, srv_type, getattr(self, '_' + name)))
-            self._service_names[service] = name
-        self._large_requests = LargeRequests(
-            LARGE_REQUEST_THREADS, LARGE_REQUEST_LIMIT, self._large_request_test, self._busy,
-            self.get_logger().error)
+            self.large_requests.add(name, self.create_service(
+                srv_type, '~/' + name, self._serve(name, srv_type, getattr(self, '_' + name))))
 
         self._sets.publish(*self._configured_set())
         self._restart_timer()
@@ -105,22 +102,9 @@ class QuatToolsNode(Node):
 
     def destroy_node(self):
         """Stop the large-request threads and the publication worker, then destroy the node."""
-        self._large_requests.close()
+        self.large_requests.close()
         self._sets.close()
         return super().destroy_node()
-
-    def offload(self, service):
-        """Return how the dispatch loop hands large requests of ``service`` to the threads."""
-        return self._large_requests.offload(service)
-
-    def _large_request_test(self, service):
-        size = REQUEST_SIZES.get(self._service_names.get(service))
-        if size is None:
-            return None
-        return lambda request: size(request) >= LARGE_REQUEST_SIZE
-
-    def _busy(self, service, text):
-        return self._reject(service.srv_type, self._service_names[service], text)
 
     # ---------------------------------------------------------------- the one request wrapper
 
@@ -228,7 +212,8 @@ class QuatToolsNode(Node):
     def _orientation_distance(self, request, response, notes):
         a = self._fields.quaternion(request.a, 'a', notes)
         b = self._fields.quaternion(request.b, 'b', notes)
-        response.angle = float(so3.distance(a, b))
+        response.angle = float(so3.distance(a, b, symmetry=self._fields.symmetry(
+            request.symmetry)))
 
     def _sample_orientations(self, request, response, notes):
         method = request.method or 'random'
@@ -278,7 +263,11 @@ class QuatToolsNode(Node):
             self._fields.check_count('steps', math.ceil(steps_needed) + 1, limit)
             with as_fields(max_step='max_step_angle'):
                 path = so3.interpolate(a, b, max_step=max_step)
-        if request.compact:
+        self._fill_path(response, path, request.compact)
+
+    def _fill_path(self, response, path, compact):
+        """Answer orientations (n, 4) in ``orientations_array`` (compact) or ``orientations``."""
+        if compact:
             response.orientations_array = messages.quats_to_array_msg(
                 path, self.settings.frame_id, self.get_clock().now().to_msg())
         else:
@@ -299,9 +288,46 @@ class QuatToolsNode(Node):
         # so3.nearest normalizes the candidates itself (by row blocks): validated only here.
         candidates = self._fields.orientations(
             request, 'candidates', 'candidates_array', notes, unit=False)
-        index, angle, angles = so3.nearest(query, candidates)
+        symmetry = self._fields.symmetry(request.symmetry, len(candidates))
+        index, angle, angles = so3.nearest(query, candidates, symmetry=symmetry)
         response.index, response.angle = int(index), float(angle)
         messages.set_float64_field(response, 'angles', messages.float64_field(angles))
+
+    def _align_vectors(self, request, response, notes):
+        a, b, weights = self._fields.vector_pairs(request)
+        exact = len(a) == 1 or (weights is not None and math.inf in weights)
+        unique = so3.alignment_is_unique(a, b, weights)
+        with ExitStack() as quiet:  # the warnings filters only when there is a warning
+            if not unique:  # said in the message instead
+                quiet.enter_context(warnings.catch_warnings())
+                warnings.simplefilter('ignore', so3.AlignmentWarning)
+            q, rssd, *sensitivity = so3.align_vectors(
+                a, b, weights, return_sensitivity=not exact)
+        response.rotation, response.rssd = messages.quat_to_msg(q), float(rssd)
+        response.sensitivity = messages.matrix_to_msg(
+            sensitivity[0] if unique and not exact else np.full((3, 3), math.nan))
+        if not unique:
+            notes.append('the rotation is not unique (collinear vectors or one pair of '
+                         'opposite vectors): one of the optimal rotations; sensitivity NaN')
+        elif exact:
+            notes.append('sensitivity NaN: not defined for one pair or an infinite weight')
+
+    def _spline_orientations(self, request, response, notes):
+        times, keyframes, queries = self._fields.spline_inputs(request, notes)
+        try:
+            with np.errstate(all='ignore'):  # an overflow is refused below, not logged
+                spline = so3.RotationSpline(times, keyframes)
+                path, rates, accelerations = (spline(queries, order) for order in range(3))
+            finite = np.isfinite(rates).all() and np.isfinite(accelerations).all()
+        except ValueError:  # valid inputs: only a value inside so3 can have overflowed
+            finite = False
+        if not finite:
+            raise ValueError('`keyframes` and `times` give no finite spline: the angular rates '
+                             'or accelerations overflow (keyframes near 180 degrees apart or '
+                             'times too close); add keyframes in between')
+        self._fill_path(response, path, request.compact)
+        response.angular_rates = messages.vectors_to_msgs(rates)
+        response.angular_accelerations = messages.vectors_to_msgs(accelerations)
 
     # ---------------------------------------------------------------- sampling and the topic
     @staticmethod

@@ -45,12 +45,15 @@ SERVICE_TYPES = {
     'interpolate_orientations': srv.InterpolateOrientations,
     'average_orientations': srv.AverageOrientations,
     'nearest_orientation': srv.NearestOrientation,
+    'align_vectors': srv.AlignVectors,
+    'spline_orientations': srv.SplineOrientations,
 }
 
 # Services that answer in compact form with `compact: true`: name -> QuaternionArray field.
 COMPACT_RESPONSES = {
     'sample_orientations': 'quaternions',
     'interpolate_orientations': 'orientations_array',
+    'spline_orientations': 'orientations_array',
 }
 
 
@@ -77,6 +80,9 @@ REQUEST_SIZES = {
     'compose_orientations': _list_size('orientations', 'orientations_array'),
     'average_orientations': _list_size('orientations', 'orientations_array'),
     'nearest_orientation': _list_size('candidates', 'candidates_array'),
+    'align_vectors': lambda request: len(request.a),
+    'spline_orientations': lambda request: len(request.query_times) + _list_size(
+        'keyframes', 'keyframes_array')(request),
 }
 LARGE_REQUEST_SIZE = 1000
 # Worker threads for those, and how many large requests the node holds at once (running or

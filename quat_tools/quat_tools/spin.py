@@ -18,11 +18,11 @@ The node's life cycle in a process: rclpy start-up, the spin loop, stop signals,
 :func:`spin_node` creates a node, spins it until SIGINT, SIGTERM or an external shutdown, and
 returns the exit code (1 for a :class:`~quat_tools.parameters.StartupError`). The loop is
 :class:`~quat_tools.dispatch.DispatchExecutor`, which hands the node's large requests to its
-worker threads (``node.offload``); ``QUAT_TOOLS_EXECUTOR=stock`` in the environment selects
-rclpy's ``SingleThreadedExecutor`` instead, every request in the loop (the path before, for
-benchmarks that measure both). The signals reach the loop at once through
-:class:`_StopSignals` (a wake-up pipe and a guard condition), and no wait lasts longer than
-:data:`SPIN_TIMEOUT`, read at every wait.
+worker threads (``node.large_requests``, a :class:`~quat_tools.large_requests.LargeRequests`);
+``QUAT_TOOLS_EXECUTOR=stock`` in the environment selects rclpy's ``SingleThreadedExecutor``
+instead, every request in the loop (the path before, for benchmarks that measure both). The
+signals reach the loop at once through :class:`_StopSignals` (a wake-up pipe and a guard
+condition), and no wait lasts longer than :data:`SPIN_TIMEOUT`, read at every wait.
 """
 
 import ctypes
@@ -140,7 +140,8 @@ def spin_node(make_node, args=None):
             executor = SingleThreadedExecutor()
         else:
             _reuse_freed_blocks()
-            executor = DispatchExecutor(offload=getattr(node, 'offload', None))
+            large_requests = getattr(node, 'large_requests', None)  # a LargeRequests
+            executor = DispatchExecutor(offload=large_requests and large_requests.offload)
         executor.add_node(node)
         # Move everything start-up made (modules, types, the node) out of the collector's
         # generations: each collection then scans only what requests left behind.

@@ -330,14 +330,15 @@ def test_shutdown_ends_a_blocking_wait():
 # ---------------------------------------------------------------- large requests
 
 
-def _sample_type_refusal(service, text):
-    return service.srv_type.Response(success=False, message=text)
+def _refusal(srv_type, name, text):
+    return srv_type.Response(success=False, message=f'{name}: {text}')
 
 
-def _large_by_count(service):
-    if service.srv_type is SampleOrientations:
-        return lambda request: request.count >= 1000
-    return None
+def _large_requests(threads, limit, on_error=None):
+    """Requests of 'sample' with count >= 1000 go to ``threads`` threads, ``limit`` held."""
+    return large_requests.LargeRequests(
+        _refusal, on_error, sizes={'sample': lambda request: request.count}, threshold=1000,
+        threads=threads, limit=limit)
 
 
 def test_small_requests_answered_while_large_ones_run(client_node):
@@ -345,7 +346,7 @@ def test_small_requests_answered_while_large_ones_run(client_node):
     release = threading.Event()
     started = []
     name = unique('dispatch_large')
-    large = large_requests.LargeRequests(1, 2, _large_by_count, _sample_type_refusal)
+    large = _large_requests(1, 2)
     server = Server(name, large)
 
     def sample(request, response):
@@ -355,7 +356,7 @@ def test_small_requests_answered_while_large_ones_run(client_node):
         response.success = True
         response.message = f'count {request.count}'
         return response
-    server.node.create_service(SampleOrientations, '~/sample', sample)
+    large.add('sample', server.node.create_service(SampleOrientations, '~/sample', sample))
     server.node.create_service(SetBool, '~/set_bool', set_bool)
     server.start()
     try:
@@ -374,7 +375,7 @@ def test_small_requests_answered_while_large_ones_run(client_node):
             == 'count 5'
         refused = call(client_node, sample_client, SampleOrientations.Request(count=5000))
         assert not refused.success
-        assert 'busy' in refused.message and '2 large requests' in refused.message
+        assert refused.message.startswith('sample: busy') and '2 large requests' in refused.message
         assert not any(future.done() for future in held)
         release.set()
         assert wait_until(lambda: (client_node.spin(timeout_sec=0.01),
@@ -390,8 +391,7 @@ def test_a_failing_large_request_leaves_its_thread_serving(client_node):
     """A large handler that raises is reported; the one thread then answers the next one."""
     name = unique('dispatch_failing')
     errors = []
-    large = large_requests.LargeRequests(1, 1, _large_by_count, _sample_type_refusal,
-                                         errors.append)
+    large = _large_requests(1, 1, errors.append)
     server = Server(name, large)
 
     def sample(request, response):
@@ -400,7 +400,7 @@ def test_a_failing_large_request_leaves_its_thread_serving(client_node):
         response.success = True
         response.message = f'count {request.count}'
         return response
-    server.node.create_service(SampleOrientations, '~/sample', sample)
+    large.add('sample', server.node.create_service(SampleOrientations, '~/sample', sample))
     server.start()
     try:
         client = client_node.create_client(SampleOrientations, f'/{name}/sample')
@@ -434,7 +434,7 @@ while True:
 def test_client_killed_mid_request_leaves_the_loop_serving(client_node):
     """SIGKILL a client waiting for large answers; small and large calls are answered after."""
     name = unique('dispatch_killed')
-    large = large_requests.LargeRequests(2, 4, _large_by_count, _sample_type_refusal)
+    large = _large_requests(2, 4)
     server = Server(name, large)
     answered = []
 
@@ -443,7 +443,7 @@ def test_client_killed_mid_request_leaves_the_loop_serving(client_node):
         response.success = True
         answered.append(request.count)
         return response
-    server.node.create_service(SampleOrientations, '~/sample', sample)
+    large.add('sample', server.node.create_service(SampleOrientations, '~/sample', sample))
     server.node.create_service(SetBool, '~/set_bool', set_bool)
     server.start()
     doomed = subprocess.Popen([sys.executable, '-c', KILLED_CLIENT, f'/{name}/sample'],
