@@ -335,7 +335,7 @@ def _refusal(srv_type, name, text):
 
 
 def _large_requests(threads, limit, on_error=None):
-    """Requests of 'sample' with count >= 1000 go to ``threads`` threads, ``limit`` held."""
+    """Send requests of `sample` with count >= 1000 to ``threads`` threads, ``limit`` held."""
     return large_requests.LargeRequests(
         _refusal, on_error, sizes={'sample': lambda request: request.count}, threshold=1000,
         threads=threads, limit=limit)
