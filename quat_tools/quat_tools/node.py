@@ -27,7 +27,6 @@ with w >= 0, output angles in [0, pi].
 
 from contextlib import ExitStack
 import math
-import reprlib
 import sys
 import time
 import warnings
@@ -42,7 +41,7 @@ from rcl_interfaces.msg import SetParametersResult
 from quat_tools import messages, so3
 from quat_tools.large_requests import LargeRequests
 from quat_tools.parameters import (
-    declare_parameters, PARAMETERS, read_settings, SAMPLING_METHODS, StartupError)
+    declare_parameters, PARAMETERS, read_settings, StartupError)
 from quat_tools.publication import SetPublisher
 from quat_tools.refusal_log import RefusalLog
 from quat_tools.request_fields import as_fields, check_finite, RequestFields
@@ -216,20 +215,7 @@ class QuatToolsNode(Node):
             request.symmetry)))
 
     def _sample_orientations(self, request, response, notes):
-        method = request.method or 'random'
-        if method not in SAMPLING_METHODS:
-            raise ValueError(f'`method` {reprlib.repr(method)} is unknown; use one of '
-                             f'{", ".join(SAMPLING_METHODS)} (empty = random)')
-        limit = self._fields.count_limit(request.compact)
-        self._fields.check_count('count', request.count, limit)
-        max_angle = request.max_angle
-        if not 0.0 <= max_angle <= math.pi:  # also refuses NaN
-            raise ValueError(f'`max_angle` must be in [0, pi], got {max_angle!r}')
-        if max_angle > 0.0 and method != 'random':
-            raise ValueError(f'`max_angle` {max_angle!r} needs method random, got {method!r}')
-        center = None
-        if max_angle > 0.0:
-            center = self._fields.quaternion(request.center, 'center', notes)
+        method, center, max_angle = self._fields.sampling(request, notes)
         rng = np.random.default_rng(self._seed_or_none(request.seed))
         quats = self._sample(request.count, method, rng, center, max_angle)
         frame_id, stamp = self.settings.frame_id, self.get_clock().now().to_msg()
@@ -244,25 +230,9 @@ class QuatToolsNode(Node):
     def _interpolate_orientations(self, request, response, notes):
         a = self._fields.quaternion(request.a, 'a', notes)
         b = self._fields.quaternion(request.b, 'b', notes)
-        steps, max_step = request.steps, request.max_step_angle
-        limit = self._fields.count_limit(request.compact)
-        if steps > 0 and max_step != 0.0:
-            raise ValueError(f'give `steps` ({steps}) or `max_step_angle` ({max_step!r}), '
-                             'not both')
-        if steps > 0:
-            self._fields.check_count('steps', steps + 1, limit)
-            path = so3.interpolate(a, b, n=steps + 1)
-        else:
-            if not max_step > 0.0 or not math.isfinite(max_step):
-                raise ValueError('give `steps` > 0 or a finite `max_step_angle` > 0, got steps '
-                                 f'{steps} and max_step_angle {max_step!r}')
-            steps_needed = float(so3.distance(a, b)) / max_step  # inf for a subnormal step
-            if steps_needed > getattr(self.settings, limit):
-                raise ValueError(f'`max_step_angle` {max_step!r} needs {steps_needed:.3g} steps, '
-                                 f'more than {limit} {getattr(self.settings, limit)}')
-            self._fields.check_count('steps', math.ceil(steps_needed) + 1, limit)
-            with as_fields(max_step='max_step_angle'):
-                path = so3.interpolate(a, b, max_step=max_step)
+        n, max_step = self._fields.interpolation_steps(request, so3.distance(a, b))
+        with as_fields(max_step='max_step_angle'):
+            path = so3.interpolate(a, b, n=n, max_step=max_step)
         self._fill_path(response, path, request.compact)
 
     def _fill_path(self, response, path, compact):

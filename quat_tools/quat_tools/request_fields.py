@@ -31,6 +31,7 @@ import reprlib
 import numpy as np
 
 from quat_tools import messages, so3
+from quat_tools.parameters import SAMPLING_METHODS
 
 # Quaternions shorter than this are refused as zero: their direction is noise, not intent.
 ZERO_NORM = 1e-12
@@ -223,6 +224,48 @@ class RequestFields:
         if count < 1 or count > getattr(self.settings, limit):
             raise ValueError(f'`{field}` must be in 1 .. {limit} '
                              f'{getattr(self.settings, limit)}, got {count}')
+
+    def sampling(self, request, notes):
+        """Return (method, center or None, max_angle) of a SampleOrientations request."""
+        method = request.method or 'random'
+        if method not in SAMPLING_METHODS:
+            raise ValueError(f'`method` {reprlib.repr(method)} is unknown; use one of '
+                             f'{", ".join(SAMPLING_METHODS)} (empty = random)')
+        self.check_count('count', request.count, self.count_limit(request.compact))
+        max_angle = request.max_angle
+        if not 0.0 <= max_angle <= math.pi:  # also refuses NaN
+            raise ValueError(f'`max_angle` must be in [0, pi], got {max_angle!r}')
+        if max_angle > 0.0 and method != 'random':
+            raise ValueError(f'`max_angle` {max_angle!r} needs method random, got {method!r}')
+        center = None
+        if max_angle > 0.0:
+            center = self.quaternion(request.center, 'center', notes)
+        return method, center, max_angle
+
+    def interpolation_steps(self, request, angle):
+        """
+        Return ``(n, max_step)`` of an InterpolateOrientations request, one of them None.
+
+        ``angle`` is the distance of its ends: with `max_step_angle` the path's length
+        ``ceil(angle / max_step_angle) + 1`` is checked against the limit before it is built.
+        """
+        steps, max_step = request.steps, request.max_step_angle
+        limit = self.count_limit(request.compact)
+        if steps > 0 and max_step != 0.0:
+            raise ValueError(f'give `steps` ({steps}) or `max_step_angle` ({max_step!r}), '
+                             'not both')
+        if steps > 0:
+            self.check_count('steps', steps + 1, limit)
+            return steps + 1, None
+        if not max_step > 0.0 or not math.isfinite(max_step):
+            raise ValueError('give `steps` > 0 or a finite `max_step_angle` > 0, got steps '
+                             f'{steps} and max_step_angle {max_step!r}')
+        steps_needed = float(angle) / max_step  # inf for a subnormal step
+        if steps_needed > getattr(self.settings, limit):
+            raise ValueError(f'`max_step_angle` {max_step!r} needs {steps_needed:.3g} steps, '
+                             f'more than {limit} {getattr(self.settings, limit)}')
+        self.check_count('steps', math.ceil(steps_needed) + 1, limit)
+        return None, max_step
 
     def symmetry(self, name, count=1):
         """

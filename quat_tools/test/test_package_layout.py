@@ -20,7 +20,7 @@ from pathlib import Path
 PACKAGE_DIR = Path(__file__).parent.parent / 'quat_tools'
 MODULES = sorted(PACKAGE_DIR.glob('*.py'))
 MODULE_LINES = 500
-NODE_MODULE_LINES = 400  # the module of QuatToolsNode: the node and its handlers only
+NODE_MODULE_LINES = 400  # the module of QuatToolsNode stays under this: the node and its handlers
 
 
 def test_every_module_opens_with_what_it_owns():
@@ -32,7 +32,7 @@ def test_every_module_opens_with_what_it_owns():
 def test_modules_stay_small():
     sizes = {path.name: len(path.read_text().splitlines()) for path in MODULES}
     assert max(sizes.values()) <= MODULE_LINES, sizes
-    assert sizes['node.py'] <= NODE_MODULE_LINES, sizes['node.py']
+    assert sizes['node.py'] < NODE_MODULE_LINES, sizes['node.py']
 
 
 def test_the_node_class_lives_in_node_py_alone():
