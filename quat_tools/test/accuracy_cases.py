@@ -370,7 +370,7 @@ def _davenport_case_error(ours, exact):
 
 
 def _davenport_locked(c):
-    """True for a case within 1e-7 of gimbal lock (the LOCK_BAND, as for Euler angles)."""
+    """Return True for a case within 1e-7 of gimbal lock (the LOCK_BAND, as for Euler)."""
     return bool(so3.quat_to_davenport(c[0], DAVENPORT_AXES[c[1]], c[2],
                                       return_gimbal_lock=True)[1])
 

@@ -122,6 +122,13 @@ def test_reduce_matches_scipy_and_brute_force():
     np.testing.assert_array_equal(so3.reduce(q), so3.normalize(q))
     single = so3.reduce(q[0], right='O')
     assert single.shape == (4,) and single[3] >= 0
+    for side in ('left', 'right'):  # one rotation (plain floats) as the batch
+        batch, *indices = so3.reduce(q[:30], return_indices=True, **{side: 'D4'})
+        for k in range(30):
+            one, *one_indices = so3.reduce(q[k], return_indices=True, **{side: 'D4'})
+            assert so3.distance(one, batch[k]) <= 1e-15
+            assert [None if i is None else int(i[k]) for i in indices] == [
+                None if i is None else int(i) for i in one_indices]
     assert so3.reduce(q.reshape(3, 100, 4), 'C2').shape == (3, 100, 4)
 
 

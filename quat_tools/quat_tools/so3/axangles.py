@@ -424,7 +424,10 @@ def rotvec_to_quat(rotvec):
         if math.isfinite(angle):
             factor, w = _axis_factor_and_w(_FLOAT_OPS, angle)
             q = np.array(_canonical_floats(_float_scale(unit, factor) + [w]))
-            return _rotvec_cube_turns(q[None], np.array([single]))[0]
+            ratio = angle * (6.0 / math.pi)
+            if abs(ratio - round(ratio)) <= 1e-14 * ratio:  # near a cube turn: check it
+                return _rotvec_cube_turns(q[None], np.array([single]))[0]
+            return q
     v = _as_array(rotvec, 'rotvec', (3,))
     q = _blockwise(_rotvec_block, v, (4,))
     if q is not None:

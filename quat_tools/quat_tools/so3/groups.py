@@ -34,7 +34,8 @@ import reprlib
 import numpy as np
 
 from ._common import (
-    _as_array, _BLOCK_ROWS, _canonicalize_unit, _stack_last, _unit_quat)
+    _as_array, _BLOCK_ROWS, _canonical_unit_floats, _canonicalize_unit, _single_floats,
+    _stack_last, _unit_quat)
 from .quaternions import _hamilton
 
 
@@ -278,21 +279,43 @@ def reduce(q, left=None, right=None, return_indices=False):
     product of the quaternions with the ``len(left) * len(right)`` products ``r l``.
 
     """
+    lefts = None if left is None else _symmetry_quats(left, 'left')
+    rights = None if right is None else _symmetry_quats(right, 'right')
+    single = _single_floats(q, 4)
+    if single is not None and (lefts is None) != (rights is None):
+        # one rotation, one group (the common request): the scores in one small product
+        group = rights if lefts is None else lefts
+        unit = _canonical_unit_floats(single)
+        scores = np.abs(_conjugate_rows(group) @ np.array(unit))
+        best = int(np.argmax(scores >= scores.max() * (1.0 - _TIE_RTOL)))
+        g = group[best].tolist()
+        reduced = np.array(_canonical_unit_floats(list(
+            _hamilton(unit, g) if lefts is None else _hamilton(g, unit))))
+        if not return_indices:
+            return reduced
+        index = np.intp(best)
+        return (reduced, None, index) if lefts is None else (reduced, index, None)
     unit = _unit_quat(q, 'q')
     if left is None and right is None:
         return (unit, None, None) if return_indices else unit
-    lefts = None if left is None else _symmetry_quats(left, 'left')
-    rights = None if right is None else _symmetry_quats(right, 'right')
     identity = np.array([[0.0, 0.0, 0.0, 1.0]])
     ls = identity if lefts is None else lefts
     rs = identity if rights is None else rights
-    # all products r_j l_i, pair index i * len(rs) + j
-    pairs = _stack_last(_hamilton(np.repeat(rs[None], len(ls), axis=0).reshape(-1, 4).T,
-                                  np.repeat(ls, len(rs), axis=0).T), (len(ls) * len(rs),))
+    # all products r_j l_i, pair index i * len(rs) + j (one group: its elements themselves)
+    if lefts is None or rights is None:
+        pairs = rs if lefts is None else ls
+    else:
+        pairs = _stack_last(_hamilton(np.repeat(rs[None], len(ls), axis=0).reshape(-1, 4).T,
+                                      np.repeat(ls, len(rs), axis=0).T), (len(ls) * len(rs),))
     flat = unit.reshape(-1, 4)
     best = _best_of_group(flat, pairs)
     i, j = np.divmod(best, len(rs))
-    reduced = _stack_last(_hamilton(ls[i].T, _hamilton(flat.T, rs[j].T)), (len(flat),))
+    if lefts is None:
+        reduced = _stack_last(_hamilton(flat.T, rs[j].T), (len(flat),))
+    elif rights is None:
+        reduced = _stack_last(_hamilton(ls[i].T, flat.T), (len(flat),))
+    else:
+        reduced = _stack_last(_hamilton(ls[i].T, _hamilton(flat.T, rs[j].T)), (len(flat),))
     reduced = _unit_quat(reduced, 'reduced').reshape(unit.shape)
     if not return_indices:
         return reduced
