@@ -55,7 +55,9 @@ def test_davenport_to_quat_exact_and_scipy(index, order):
     ref = Rotation.from_davenport(axes / np.linalg.norm(axes, axis=1, keepdims=True), order,
                                   angles).as_quat()
     assert so3.distance(q, ref).max() <= 2e-15
-    np.testing.assert_array_equal(so3.davenport_to_quat(angles[0], axes, order[0]), q[0])
+    for a in angles[:10]:  # one rotation (plain floats)
+        one = so3.davenport_to_quat(a, axes, order[0])
+        assert float(X.err_quat(one, exact_davenport(a, axes, order == 'extrinsic'))) <= 6.0
 
 
 @pytest.mark.parametrize('index', range(len(AXES)))
@@ -76,6 +78,9 @@ def test_quat_to_davenport_round_trip_and_scipy(index, order):
             axes / np.linalg.norm(axes, axis=1, keepdims=True), order)
     assert wrapped_difference(angles, ref).max() <= 1e-13
     assert (np.abs(angles[:, [0, 2]]) <= math.pi).all()
+    for k in range(0, 300, 37):  # one rotation (plain floats) as the batch
+        np.testing.assert_allclose(so3.quat_to_davenport(q[k], axes, order), angles[k],
+                                   atol=4e-15)
 
 
 def test_euler_angles_are_the_special_case():

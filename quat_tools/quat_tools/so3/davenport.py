@@ -24,13 +24,15 @@ gimbal lock the third angle is 0.
 Imports: :mod:`._common`, :mod:`._angles`, :mod:`.quaternions`.
 """
 
+import functools
 import math
 
 import numpy as np
 
 from ._common import (
-    _as_array, _check_finite, _moderate_quat, _split_norm, _stack_last, _unit_quat)
-from ._angles import _array_half_cos_sin
+    _ARRAY_OPS, _FLOAT_OPS, _as_array, _canonical_unit_floats, _check_finite, _float_moderate,
+    _moderate_quat, _single_floats, _split_norm, _stack_last, _unit_quat)
+from ._angles import _array_half_cos_sin, _float_half_cos_sin
 from .quaternions import _hamilton
 
 
@@ -43,7 +45,27 @@ _ORTHOGONAL_TOLERANCE = 1e-7
 
 
 def _parse(axes, order):
-    """``(n1, n2, n3, extrinsic)``: unit axes (3,) and the order's flag, validated."""
+    """``(n1, n2, n3, extrinsic)``: unit axes (3,) and the order's flag, validated (cached)."""
+    try:
+        key = tuple(map(tuple, np.asarray(axes, dtype=np.float64).tolist()))
+        hash(key)
+    except (TypeError, ValueError):
+        key = None
+    if key is not None and isinstance(order, str):
+        return _parse_cached(key, order)
+    return _parse_checked(axes, order)
+
+
+@functools.lru_cache(maxsize=64)
+def _parse_cached(axes, order):
+    n1, n2, n3, extrinsic = _parse_checked(np.array(axes), order)
+    for n in (n1, n2, n3):
+        n.flags.writeable = False
+    return n1, n2, n3, extrinsic
+
+
+def _parse_checked(axes, order):
+    """Validate the axes and the order (see :func:`_parse`)."""
     if order not in ('extrinsic', 'intrinsic', 'e', 'i'):
         raise ValueError(f"Expected `order` to be 'extrinsic' or 'intrinsic', got {order!r}.")
     a = _as_array(axes, 'axes', (3,))
@@ -102,6 +124,16 @@ def davenport_to_quat(angles, axes, order='extrinsic'):
 
     """
     n1, n2, n3, extrinsic = _parse(axes, order)
+    single = _single_floats(angles, 3, allow_zero=True)
+    if single is not None:  # one rotation: in plain floats
+        turns = []
+        for n, t in zip((n1, n2, n3), single):
+            cos, sin = _float_half_cos_sin(t)
+            turns.append([sin * c for c in n.tolist()] + [cos])
+        if extrinsic:
+            turns.reverse()
+        return np.array(_canonical_unit_floats(list(
+            _hamilton(_hamilton(turns[0], turns[1]), turns[2]))))
     a = _as_array(angles, 'angles', (3,))
     _check_finite(a, 'angles')
     flat = a.reshape(-1, 3)
@@ -112,10 +144,10 @@ def davenport_to_quat(angles, axes, order='extrinsic'):
     return _unit_quat(_stack_last(q, (len(flat),)), 'q').reshape(a.shape[:-1] + (4,))
 
 
-def _wrap(angle):
+def _wrap(ops, angle):
     """Angles in (-3 pi, 3 pi) mapped to (-pi, pi]."""
-    angle = np.where(angle > math.pi, angle - 2.0 * math.pi, angle)
-    return np.where(angle <= -math.pi, angle + 2.0 * math.pi, angle)
+    angle = ops.where(angle > math.pi, angle - 2.0 * math.pi, angle)
+    return ops.where(angle <= -math.pi, angle + 2.0 * math.pi, angle)
 
 
 def quat_to_davenport(q, axes, order='extrinsic', return_gimbal_lock=False):
@@ -160,19 +192,34 @@ def quat_to_davenport(q, axes, order='extrinsic', return_gimbal_lock=False):
     n1, n2, n3, extrinsic = _parse(axes, order)
     if not extrinsic:
         n1, n3 = n3, n1
-    q = _moderate_quat(q, 'q')
     cross = np.cross(n1, n2)
     lam = math.atan2(float(n3 @ cross), float(n3 @ n1))
     flipped = lam < 0.0
     if flipped:  # about -n2 instead: the same problem with lam >= 0, middle angle negated
         n2, cross, lam = -n2, -cross, -lam
-    half = 0.5 * lam
-    turned = _hamilton([math.sin(half) * n2[0], math.sin(half) * n2[1],
-                        math.sin(half) * n2[2], math.cos(half)], np.moveaxis(q, -1, 0))
-    v = np.stack(turned[:3], axis=-1)
-    a, b, c, d = turned[3], v @ n1, v @ n2, v @ cross
-    half_sum, half_diff = np.arctan2(b, a), np.arctan2(d, c)
-    middle = 2.0 * np.arctan2(np.hypot(c, d), np.hypot(a, b))
+    frame = (n1.tolist(), n2.tolist(), cross.tolist())
+    turn = [math.sin(0.5 * lam) * c for c in frame[1]] + [math.cos(0.5 * lam)]
+    setup = (frame, turn, lam, flipped, extrinsic)
+    single = _single_floats(q, 4)
+    if single is not None:
+        first, middle, third, lock = _angles_of(_FLOAT_OPS, _float_moderate(single), *setup)
+        angles = np.array([first, middle, third])
+        return (angles, np.bool_(lock)) if return_gimbal_lock else angles
+    q = _moderate_quat(q, 'q')
+    first, middle, third, lock = _angles_of(_ARRAY_OPS, np.moveaxis(q, -1, 0), *setup)
+    angles = _stack_last([first, middle, third], np.shape(middle))
+    return (angles, lock) if return_gimbal_lock else angles
+
+
+def _angles_of(ops, q, frame, turn, lam, flipped, extrinsic):
+    """Davenport angles ``(t1, t2, t3, lock)`` of quaternion components `q` (see above)."""
+    x, y, z, a = _hamilton(turn, q)
+    (n1, n2, cross) = frame
+    b = x * n1[0] + y * n1[1] + z * n1[2]
+    c = x * n2[0] + y * n2[1] + z * n2[2]
+    d = x * cross[0] + y * cross[1] + z * cross[2]
+    half_sum, half_diff = ops.atan2(b, a), ops.atan2(d, c)
+    middle = 2.0 * ops.atan2(ops.hypot(c, d), ops.hypot(a, b))
     lock_zero = middle <= _GIMBAL_LOCK_EPS
     lock_pi = middle >= math.pi - _GIMBAL_LOCK_EPS
     lock = lock_zero | lock_pi
@@ -181,16 +228,16 @@ def quat_to_davenport(q, axes, order='extrinsic', return_gimbal_lock=False):
     # returned third angle is 0 (the last one of the sequence for extrinsic axes, the
     # first of the reversed ones for intrinsic)
     if extrinsic:
-        first = np.where(lock_zero, 2.0 * half_sum, np.where(lock_pi, -2.0 * half_diff, first))
-        third = np.where(lock, 0.0, third)
+        first = ops.where(lock_zero, 2.0 * half_sum,
+                          ops.where(lock_pi, -2.0 * half_diff, first))
+        third = ops.where(lock, 0.0, third)
     else:
-        third = np.where(lock_zero, 2.0 * half_sum, np.where(lock_pi, 2.0 * half_diff, third))
-        first = np.where(lock, 0.0, first)
+        third = ops.where(lock_zero, 2.0 * half_sum, ops.where(lock_pi, 2.0 * half_diff, third))
+        first = ops.where(lock, 0.0, first)
     middle = middle - lam
     if flipped:
         middle = -middle
-    angles = [_wrap(first), middle, _wrap(third)]
+    first, third = _wrap(ops, first), _wrap(ops, third)
     if not extrinsic:
-        angles.reverse()
-    angles = _stack_last(angles, np.shape(a))
-    return (angles, lock) if return_gimbal_lock else angles
+        first, third = third, first
+    return first, middle, third, lock
