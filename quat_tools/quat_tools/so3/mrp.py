@@ -26,8 +26,7 @@ import numpy as np
 
 from ._common import (
     _ARRAY_OPS, _as_array, _blockwise, _canonical_sign, _canonical_unit_floats,
-    _canonicalize_unit, _check_finite, _moderate_quat, _single_floats, _split_norm,
-    _where_text)
+    _canonicalize_unit, _check_finite, _moderate_quat, _single_floats, _split_norm)
 
 
 def quat_to_mrp(q):
@@ -67,13 +66,24 @@ def _quat_mrp_block(q):
 
 
 def _mrp_block(p):
-    """Quaternions (n, 4) of MRP (n, 3) whose squared norms do not overflow (unit to rounding)."""
-    p2 = np.einsum('ij,ij->i', p, p)
+    """Quaternions (n, 4) of MRP (n, 3) (unit to rounding); rows of huge p by the shadow set."""
+    with np.errstate(over='ignore', invalid='ignore'):
+        p2 = np.square(p) @ _ONES  # a matrix-vector product: faster than einsum here
+    huge = ~(p2 <= 1e300)  # also inf and NaN
+    if huge.any():
+        _check_finite(p[huge], 'p')
+        unit, norm = _split_norm(p[huge])  # -p / |p|^2, the same rotation, without overflow
+        p = p.copy()
+        p[huge] = -unit / norm[:, None]
+        p2[huge] = np.square(p[huge]) @ _ONES
     q = np.empty((len(p), 4))
     inverse = 1.0 / (1.0 + p2)
     np.multiply(p, (inverse + inverse)[:, None], out=q[:, :3])
     np.multiply(1.0 - p2, inverse, out=q[:, 3])
     return _canonicalize_unit(q) + 0.0
+
+
+_ONES = np.ones(3)
 
 
 def mrp_to_quat(p):
@@ -108,12 +118,4 @@ def mrp_to_quat(p):
         return np.array(_canonical_unit_floats([c * scale for c in single]
                                                + [(1.0 - p2) / (1.0 + p2)]))
     a = _as_array(p, 'p', (3,))
-    _check_finite(a, 'p')
-    large = np.abs(a).max(axis=-1, initial=0.0) > 1e150
-    if large.any():  # huge MRP: the shadow set -p / |p|^2, computed without overflow
-        unit, norm = _split_norm(a[large])
-        a = a.copy()
-        a[large] = -unit / norm[..., None]
-        if not (norm > 0.0).all():
-            raise ValueError(f'Expected `p` to be finite{_where_text(large)}.')
     return _blockwise(_mrp_block, a, (4,))
