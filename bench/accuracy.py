@@ -129,6 +129,23 @@ def exactness_table():
             'so3': lambda m, q: _exact_quat(so3.matrix_to_quat(m.astype(float)), q),
             'scipy': lambda m, q: _exact_quat(Rotation.from_matrix(m).as_quat(), q),
             'transforms3d': lambda m, q: _exact_quat(np.roll(t3q.mat2quat(m), -1), q)},
+        'axis_angle_to_quat (integer axis, np.pi / 2, 2 * np.pi / 3, np.pi)': {
+            'so3': lambda m, q: _exact_quat(so3.axis_angle_to_quat(*cases.cube_axis_angle(m)),
+                                            q),
+            'scipy': lambda m, q: _exact_quat(Rotation.from_rotvec(_rotvec(m)).as_quat(), q),
+            'transforms3d': lambda m, q: _exact_quat(np.roll(t3q.axangle2quat(
+                *cases.cube_axis_angle(m)), -1), q)},
+        'rotvec_to_quat (rounded unit axis * angle)': {
+            'so3': lambda m, q: _exact_quat(so3.rotvec_to_quat(_rotvec(m)), q),
+            'scipy': lambda m, q: _exact_quat(Rotation.from_rotvec(_rotvec(m)).as_quat(), q),
+            'transforms3d': lambda m, q: _exact_quat(np.roll(t3q.axangle2quat(
+                _rotvec(m), np.linalg.norm(_rotvec(m))), -1), q)},
+        "euler_to_quat ('sxyz', multiples of np.pi / 2)": {
+            'so3': lambda m, q: _exact_quat(so3.euler_to_quat(cases.cube_euler(m), 'sxyz'), q),
+            'scipy': lambda m, q: _exact_quat(Rotation.from_euler(
+                'xyz', cases.cube_euler(m)).as_quat(), q),
+            'transforms3d': lambda m, q: _exact_quat(np.roll(t3e.euler2quat(
+                *cases.cube_euler(m), 'sxyz'), -1), q)},
     }
     lines = ['| check (33 rotations) | so3 | scipy | transforms3d |', '|---|---|---|---|']
     for name, by_library in checks.items():
@@ -181,7 +198,9 @@ METHOD = '''## How it was measured
   (transforms3d does not use the convention); its target is scipy's + 0.5 eps.
 * **Exactness**: the 24 rotations of the cube group and the 180-degree turns about the 3
   coordinate axes and the 6 face diagonals; an entry counts as exact if it is the exact 0 or
-  +-1 of the intended rotation (inputs as a user writes them: `np.pi / 2`, `[0, 0, 1, 1]`).
+  +-1 of the intended rotation (inputs as a user writes them: `np.pi / 2`, `[0, 0, 1, 1]`),
+  a quaternion if every component is the exact value rounded once (0, +-1/2, +-sqrt(1/2),
+  +-1).
 '''
 
 
