@@ -160,5 +160,7 @@ def test_approx_equal_as_scipy():
     assert so3.approx_equal(p[0], p[1], atol=4.0) is True
     with pytest.raises(ValueError, match='`atol`'):
         so3.approx_equal(p[0], p[1], atol=-1.0)
-    with pytest.raises(ValueError, match='`q1`'):
+    with pytest.raises(ValueError, match='`a`'):
         so3.approx_equal([0, 0, 0, 0.0], p[1])
+    with pytest.raises(ValueError, match='`b`'):
+        so3.approx_equal(p[1], [0, 0, np.nan, 1.0])

@@ -258,13 +258,13 @@ def _block_distances(matrix, rows):
     return _geodesic_distance_of_product(_ARRAY_OPS, *(matrix @ rows.T))
 
 
-def approx_equal(q1, q2, atol=None):
+def approx_equal(a, b, atol=None):
     """
     Return True where two rotations are within `atol` of each other (scipy's approx_equal).
 
     Parameters
     ----------
-    q1, q2 : array_like, shape (..., 4)
+    a, b : array_like, shape (..., 4)
         Quaternions (any non-zero norm); leading dimensions broadcast.  ``q`` and ``-q``
         are the same rotation.
     atol : float, optional
@@ -274,7 +274,7 @@ def approx_equal(q1, q2, atol=None):
     Returns
     -------
     bool or ndarray of bool, shape (...)
-        ``distance(q1, q2) < atol``.
+        ``distance(a, b) < atol``.
 
     Raises
     ------
@@ -286,5 +286,8 @@ def approx_equal(q1, q2, atol=None):
         atol = 1e-8
     elif not (isinstance(atol, (int, float, np.floating, np.integer)) and atol >= 0.0):
         raise ValueError(f'Expected `atol` to be a number >= 0, got {atol!r}.')
-    result = distance(q1, q2) < atol
+    # validated here to name `a` and `b` (single rotations: by distance's float path)
+    p = a if _single_floats(a, 4) is not None else _moderate_quat(a, 'a')
+    q = b if _single_floats(b, 4) is not None else _moderate_quat(b, 'b')
+    result = distance(p, q) < atol
     return bool(result) if np.ndim(result) == 0 else result
