@@ -17,8 +17,9 @@ Exact half-angle values of the cube turns, for exact cube rotations from float a
 
 Owns the tables ``{half-angle: (cos, sin, sin^2)}`` of the floats ``k * np.pi / 2`` and
 ``k * np.pi / 3`` give when halved (the intended angles' exact values, rounded), their
-detection in arrays, the half-angle cosine and sine that :mod:`.euler` uses and the exact
-components of the cube group's quaternions (for results known to be in it).
+detection in arrays, the half-angle cosine and sine that :mod:`.euler` uses, the exact
+components of the cube group's quaternions (for results known to be in it), the correctly
+rounded axes and rotation vector lengths of the group and the cube's axis directions.
 
 Imports: :mod:`._common`.
 """
@@ -142,3 +143,22 @@ def _all_quarter_turns(angles):
             return None
         mask &= hits
     return mask if mask.any() else None
+
+
+# The correctly rounded lengths along the unit axis directions (k non-zero components) of
+# the rotation vectors of the cube group: {(k, |w| of the unit quaternion): length}
+_CUBE_ROTVEC_LENGTHS = {(1, math.sqrt(0.5)): 1.5707963267948966, (1, 0.0): 3.141592653589793,
+                        (2, 0.0): 2.221441469079183, (3, 0.5): 1.2091995761561452}
+
+
+# ... and the components of their unit axes, correctly rounded (1, sqrt(1/2), sqrt(1/3))
+_CUBE_AXIS_LENGTHS = {(1, math.sqrt(0.5)): 1.0, (1, 0.0): 1.0, (2, 0.0): 0.7071067811865476,
+                      (3, 0.5): 0.5773502691896257}
+
+
+def _exact_cube_axes(axis):
+    """Axes (k, 3) with the cube's axis directions (equal non-zero magnitudes) as signs."""
+    magnitude = np.abs(axis)
+    top = magnitude.max(axis=-1, keepdims=True)
+    cube = ((magnitude == top) | (magnitude == 0.0)).all(axis=-1) & (top[:, 0] > 0.0)
+    return np.where(cube[:, None], np.sign(axis), axis)

@@ -31,7 +31,9 @@ from ._common import (
     _blockwise, _broadcast_view, _canonical_floats, _canonical_sign, _canonical_unit_floats,
     _canonicalize_unit, _check_finite, _float_moderate, _float_scale, _float_split_norm,
     _moderate_quat, _single_floats, _split_norm, _unit_quat, _where_text)
-from ._angles import _CUBE_TURNS, _cube_half_angles
+from ._angles import (
+    _CUBE_AXIS_LENGTHS, _CUBE_ROTVEC_LENGTHS, _CUBE_TURNS, _cube_half_angles,
+    _exact_cube_axes)
 from .matrices import matrix_to_quat, quat_to_matrix
 
 
@@ -276,14 +278,6 @@ def axis_angle_to_matrix(axis, angle):
     return quat_to_matrix(axis_angle_to_quat(axis, angle))
 
 
-def _exact_cube_axes(axis):
-    """Axes (k, 3) with the cube's axis directions (equal non-zero magnitudes) as signs."""
-    magnitude = np.abs(axis)
-    top = magnitude.max(axis=-1, keepdims=True)
-    cube = ((magnitude == top) | (magnitude == 0.0)).all(axis=-1) & (top[:, 0] > 0.0)
-    return np.where(cube[:, None], np.sign(axis), axis)
-
-
 def _cube_turn_rows(axis, values):
     """
     Canonical quaternions (k, 4) of axes (k, 3) and exact half-angle ``cos, sin, sin^2``.
@@ -337,17 +331,6 @@ def quat_to_rotvec(q):
         factor = _rotvec_factor(_ARRAY_OPS, x, y, z, w, _canonical_sign(_ARRAY_OPS, q))
     return _cube_rows(q, q[..., :3] * np.where(np.isfinite(factor), factor, 0.0)[..., None],
                       _CUBE_ROTVEC_LENGTHS)
-
-
-# The correctly rounded lengths along the unit axis directions (k non-zero components) of
-# the rotation vectors of the cube group: {(k, |w| of the unit quaternion): length}
-_CUBE_ROTVEC_LENGTHS = {(1, math.sqrt(0.5)): 1.5707963267948966, (1, 0.0): 3.141592653589793,
-                        (2, 0.0): 2.221441469079183, (3, 0.5): 1.2091995761561452}
-
-
-# ... and the components of their unit axes, correctly rounded (1, sqrt(1/2), sqrt(1/3))
-_CUBE_AXIS_LENGTHS = {(1, math.sqrt(0.5)): 1.0, (1, 0.0): 1.0, (2, 0.0): 0.7071067811865476,
-                      (3, 0.5): 0.5773502691896257}
 
 
 def _cube_rows(q, rotvec, table):
