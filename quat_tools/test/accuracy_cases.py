@@ -470,7 +470,7 @@ def _issue16_operations(rng, n, q, so3):
            lambda c: so3.quat_to_davenport(c[0], DAVENPORT_AXES[c[1]], c[2]), None,
            {'scipy': lambda c: R_.from_quat(c[0]).as_davenport(
                _unit_rows(DAVENPORT_AXES[c[1]]), c[2])},
-           region=lambda answer: LOCK_BAND if answer[3] else None),
+           region=lambda answer, case: LOCK_BAND if answer[3] else None),
         Op('power', powers, lambda c: X.power(c[0], c[1]), E, lambda c: so3.power(c[0], c[1]),
            lambda cs: so3.power(np.array([c[0] for c in cs]), np.array([c[1] for c in cs])),
            {'scipy': _scipy_power}),
