@@ -159,6 +159,15 @@ def unpacked(msg):
     return np.array(msg.xyzw, dtype=float).reshape(-1, 4)
 
 
+def _answered_path(response, compact):
+    """Return the (n, 4) orientations of a path answer, checking the other form is empty."""
+    if compact:
+        _require(not response.orientations, 'a compact answer with a list')
+        return unpacked(response.orientations_array)
+    _require(not response.orientations_array.xyzw, 'a list answer with compact orientations')
+    return np.array([from_msg(q) for q in response.orientations]).reshape(-1, 4)
+
+
 def _orientation_list(rng, service, quats):
     """Return the request fields of a list of orientations: list or compact, at random."""
     list_field, array_field = COMPACT_FIELDS[service]
@@ -378,12 +387,7 @@ def _good_interpolate(rng):
 
     def check(r):
         _ok(r)
-        if compact:
-            _require(not r.orientations, 'a compact answer with a list')
-            path = unpacked(r.orientations_array)
-        else:
-            _require(not r.orientations_array.xyzw, 'a list answer with compact orientations')
-            path = np.array([from_msg(q) for q in r.orientations]).reshape(-1, 4)
+        path = _answered_path(r, compact)
         _require(len(path) == steps + 1, f'{len(path)} orientations, expected {steps + 1}')
         for ours, theirs in zip(path, expected.as_quat()):
             _canonical_unit(ours)
@@ -518,12 +522,7 @@ def _good_spline(rng):
 
     def check(r):
         _ok(r)
-        if compact:
-            _require(not r.orientations, 'a compact answer with a list')
-            path = unpacked(r.orientations_array)
-        else:
-            _require(not r.orientations_array.xyzw, 'a list answer with compact orientations')
-            path = np.array([from_msg(q) for q in r.orientations]).reshape(-1, 4)
+        path = _answered_path(r, compact)
         _require(len(path) == len(queries), f'{len(path)} orientations for {len(queries)}')
         for ours, theirs in zip(path, spline(queries).as_quat()):
             _canonical_unit(ours)

@@ -32,30 +32,8 @@ pytestmark = pytest.mark.filterwarnings('error')
 
 
 def exact_alignment(a, b, weights):
-    """Exact optimal quaternion of float vectors and finite weights (mpmath)."""
-    B = [[sum(X._m(w) * X._m(ai[r]) * X._m(bi[c]) for ai, bi, w in zip(a, b, weights))
-          for c in range(3)] for r in range(3)]
-    # <R(q), B> = sum_rc R(q)_rc B_rc is a quadratic form in q; its matrix from the exact
-    # rotation matrix of the basis quaternions and their pairwise sums.
-    basis = [[X.mpf(int(i == n)) for i in range(4)] for n in range(4)]
-
-    def form(q):
-        n2 = sum(c * c for c in q)  # |q|^2 R(q): homogeneous quadratic in q
-        m = [[v * n2 for v in row] for row in X.matrix(X.unit(q))]
-        return sum(m[r][c] * B[r][c] for r in range(3) for c in range(3))
-    K = X.mp.matrix(4, 4)
-    for i in range(4):
-        K[i, i] = form(basis[i])
-    for i in range(4):
-        for j in range(i + 1, 4):
-            both = [basis[i][n] + basis[j][n] for n in range(4)]
-            K[i, j] = K[j, i] = (form(both) - K[i, i] - K[j, j]) / 2
-    values, vectors = X.mp.eigsy(K)
-    order = sorted(range(4), key=lambda n: values[n])
-    top = order[-1]
-    # condition of the eigenvector: |K| / eigenvalue gap (perturbations of K by eps |K|)
-    condition = max(abs(v) for v in values) / (values[top] - values[order[-2]])
-    return X.canonical(X.unit([vectors[r, top] for r in range(4)])), float(condition)
+    """Exact optimal quaternion of float vectors and finite weights, and its condition."""
+    return X.alignment(a, b, weights)
 
 
 def exact_rssd(q, a, b, weights):
