@@ -454,14 +454,18 @@ def test_killed_client_leaves_node_serving(node_process, caller):
             time.sleep(delay)
             w.process.kill()
             w.process.wait(5.0)
-        # The node still answers the dead client's queued requests first (100 000 poses
-        # each, to a reader DDS drops only at its lease expiry): the first call goes to the
-        # flooded service itself, with time for that, so that the recovery is what it measures.
+        # The node still answers the dead client's queued requests (100 000 poses each, to a
+        # reader DDS drops only at its lease expiry) on its large-request threads, first in
+        # first out, and rclpy holds the GIL while it converts each answer (about a second).
+        # Two requests of the same size, one after the other, queue behind them, with time for
+        # that; the small calls after them measure the recovery, not that backlog.
         start = time.monotonic()
-        response, seconds = timed_call(caller, 'sample_orientations', 30.0,
-                                       resend_after_sec=None, count=10, seed=1)
-        assert response.success and len(response.poses.poses) == 10, response.message
-        first = [seconds]
+        first = []
+        for seed in (1, 2):
+            response, seconds = timed_call(caller, 'sample_orientations', 60.0,
+                                           resend_after_sec=None, count=MAX_COUNT, seed=seed)
+            assert response.success and len(response.poses.poses) == MAX_COUNT, response.message
+            first.append(seconds)
         recovered = time.monotonic() - start
         latencies = checked_calls(caller, rng, 100)
         assert node_process.alive(), node_process.output()[-3000:]
@@ -469,7 +473,7 @@ def test_killed_client_leaves_node_serving(node_process, caller):
         rounds.append(dict(kill_after_s=delay, first_answer_s=round(recovered, 3),
                            next_100_ms=percentiles(latencies),
                            rss_mb=[round(rss_before / MB, 1), round(rss_after / MB, 1)],
-                           first_ms=round(first[0] * 1e3, 1)))
+                           first_ms=[round(s * 1e3, 1) for s in first]))
     FIGURES['killed_client'] = rounds
 
 
