@@ -230,7 +230,7 @@ class QuatToolsNode(Node):
     def _interpolate_orientations(self, request, response, notes):
         a = self._fields.quaternion(request.a, 'a', notes)
         b = self._fields.quaternion(request.b, 'b', notes)
-        n, max_step = self._fields.interpolation_steps(request, so3.distance(a, b))
+        n, max_step = self._fields.interpolation_steps(request, a, b)
         with as_fields(max_step='max_step_angle'):
             path = so3.interpolate(a, b, n=n, max_step=max_step)
         self._fill_path(response, path, request.compact)

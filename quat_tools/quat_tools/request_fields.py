@@ -242,12 +242,13 @@ class RequestFields:
             center = self.quaternion(request.center, 'center', notes)
         return method, center, max_angle
 
-    def interpolation_steps(self, request, angle):
+    def interpolation_steps(self, request, a, b):
         """
         Return ``(n, max_step)`` of an InterpolateOrientations request, one of them None.
 
-        ``angle`` is the distance of its ends: with `max_step_angle` the path's length
-        ``ceil(angle / max_step_angle) + 1`` is checked against the limit before it is built.
+        ``a`` and ``b`` are its unit ends: with `max_step_angle` the path's length
+        ``ceil(distance(a, b) / max_step_angle) + 1`` is checked against the limit before it is
+        built.
         """
         steps, max_step = request.steps, request.max_step_angle
         limit = self.count_limit(request.compact)
@@ -260,7 +261,7 @@ class RequestFields:
         if not max_step > 0.0 or not math.isfinite(max_step):
             raise ValueError('give `steps` > 0 or a finite `max_step_angle` > 0, got steps '
                              f'{steps} and max_step_angle {max_step!r}')
-        steps_needed = float(angle) / max_step  # inf for a subnormal step
+        steps_needed = float(so3.distance(a, b)) / max_step  # inf for a subnormal step
         if steps_needed > getattr(self.settings, limit):
             raise ValueError(f'`max_step_angle` {max_step!r} needs {steps_needed:.3g} steps, '
                              f'more than {limit} {getattr(self.settings, limit)}')
